@@ -1,11 +1,12 @@
-//! Parsing speed: the largest file of the FAPE corpus (2.7 MB) and the whole
-//! corpus (692 files, 74 MB), text to AST with diagnostics.
+//! Parsing speed: the largest file of the FAPE corpus (2.7 MB), also read by
+//! pest alone (without the fast path), and the whole corpus (692 files,
+//! 74 MB), text to AST with diagnostics.
 //!
 //! `cargo bench -p anml-parser --bench parse`
 
 use std::time::Duration;
 
-use anml_parser::{FileId, parse};
+use anml_parser::{FileId, ParseOptions, parse, parse_with};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
 #[path = "../../../tests/support/corpus.rs"]
@@ -30,6 +31,10 @@ fn bench_parse(c: &mut Criterion) {
     group.measurement_time(Duration::from_secs(20));
     group.throughput(Throughput::Bytes(largest.len() as u64));
     group.bench_function("largest_file", |b| b.iter(|| parse(FileId(0), &largest)));
+    let pest_only = ParseOptions { fast_path: false };
+    group.bench_function("largest_file_pest_only", |b| {
+        b.iter(|| parse_with(FileId(0), &largest, pest_only))
+    });
     group.throughput(Throughput::Bytes(total as u64));
     group.measurement_time(Duration::from_secs(90));
     group.bench_function("whole_corpus", |b| {

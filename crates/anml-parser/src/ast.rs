@@ -1067,23 +1067,45 @@ pub const KEYWORDS: &[&str] = &[
 
 /// Whether `word` is reserved (see [`KEYWORDS`]).
 pub fn is_keyword(word: &str) -> bool {
-    // First letters no keyword starts with answer at once (most names).
-    match word.as_bytes().first() {
-        Some(b'a'..=b'g' | b'i' | b'm' | b'n' | b'o' | b'p' | b'r'..=b'x') => {
-            KEYWORDS.binary_search(&word).is_ok()
-        }
-        _ => false,
-    }
+    let Some(letter) = word.bytes().next().filter(u8::is_ascii_lowercase) else {
+        return false;
+    };
+    let (from, to) = KEYWORDS_BY_LETTER[(letter - b'a') as usize];
+    // Comparing lengths first spares nearly every string comparison.
+    KEYWORDS[from as usize..to as usize]
+        .iter()
+        .any(|k| k.len() == word.len() && *k == word)
 }
+
+/// For each letter `a`..`z`, the range of [`KEYWORDS`] starting with it
+/// (they are sorted).
+static KEYWORDS_BY_LETTER: [(u8, u8); 26] = {
+    let mut ranges = [(0u8, 0u8); 26];
+    let mut i = 0;
+    while i < KEYWORDS.len() {
+        let letter = (KEYWORDS[i].as_bytes()[0] - b'a') as usize;
+        if ranges[letter].1 == 0 {
+            ranges[letter].0 = i as u8;
+        }
+        ranges[letter].1 = i as u8 + 1;
+        i += 1;
+    }
+    ranges
+};
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn keywords_are_sorted_for_binary_search() {
+    fn keywords_are_sorted_by_letter() {
         assert!(KEYWORDS.windows(2).all(|w| w[0] < w[1]));
         assert!(KEYWORDS.iter().all(|k| is_keyword(k)));
         assert!(!is_keyword("in") && !is_keyword("use") && !is_keyword("starting"));
+        for word in [
+            "", "a", "actions", "en", "ends", "Start", "_all", "zero", "x_or",
+        ] {
+            assert!(!is_keyword(word), "{word}");
+        }
     }
 }

@@ -31,7 +31,7 @@ pub(crate) struct Builder<'t> {
 /// A statement as read from `expression tail?`, before it gets its timing.
 /// Short-lived (one per statement), so its size does not matter.
 #[allow(clippy::large_enum_variant)]
-enum Body {
+pub(crate) enum Body {
     Assertion(AssertionKind),
     Subtask(TaskGroup),
     Block(Vec<Statement>),
@@ -596,7 +596,7 @@ impl<'t> Builder<'t> {
         let head = inner.next().expect("expression");
         let Some(tail) = inner.next() else {
             let e = self.expr(head);
-            return self.untailed(e, timed);
+            return untailed(e, timed);
         };
         match tail.as_rule() {
             Rule::label_tail => {
@@ -706,52 +706,6 @@ impl<'t> Builder<'t> {
                 }))
             }
             other => unreachable!("assertion tail {other:?}"),
-        }
-    }
-
-    /// An expression statement without tail: its top operator decides (an
-    /// untimed comparison of time expressions is a temporal constraint).
-    fn untailed(&mut self, e: Expr, timed: bool) -> Body {
-        let ExprKind::Binary { op, .. } = &e.kind else {
-            return Body::Assertion(AssertionKind::BoolTerm(e));
-        };
-        let op = *op;
-        let ExprKind::Binary { lhs, rhs, .. } = e.kind else {
-            unreachable!()
-        };
-        let temporal = match op {
-            _ if timed => None,
-            BinaryOp::Lt => Some(TemporalOp::Lt),
-            BinaryOp::Le => Some(TemporalOp::Le),
-            BinaryOp::Gt => Some(TemporalOp::Gt),
-            BinaryOp::Ge => Some(TemporalOp::Ge),
-            BinaryOp::Eq if mentions_timepoint(&lhs) || mentions_timepoint(&rhs) => {
-                Some(TemporalOp::Eq)
-            }
-            _ => None,
-        };
-        match temporal {
-            Some(op) if is_time_expr(&lhs) && is_time_expr(&rhs) => {
-                Body::Other(StatementKind::TemporalConstraint(TemporalConstraint {
-                    lhs: *lhs,
-                    op,
-                    rhs: *rhs,
-                }))
-            }
-            _ => match op {
-                BinaryOp::Eq => Body::Assertion(AssertionKind::Equality {
-                    lhs: *lhs,
-                    rhs: *rhs,
-                }),
-                BinaryOp::Ne => Body::Assertion(AssertionKind::Inequality {
-                    lhs: *lhs,
-                    rhs: *rhs,
-                }),
-                _ => Body::Assertion(AssertionKind::BoolTerm(Expr {
-                    span: e.span,
-                    kind: ExprKind::Binary { op, lhs, rhs },
-                })),
-            },
         }
     }
 
@@ -1103,6 +1057,52 @@ impl<'t> Builder<'t> {
                 (e, depth)
             }
         }
+    }
+}
+
+/// An expression statement without tail: its top operator decides (an
+/// untimed comparison of time expressions is a temporal constraint).
+pub(crate) fn untailed(e: Expr, timed: bool) -> Body {
+    let ExprKind::Binary { op, .. } = &e.kind else {
+        return Body::Assertion(AssertionKind::BoolTerm(e));
+    };
+    let op = *op;
+    let ExprKind::Binary { lhs, rhs, .. } = e.kind else {
+        unreachable!()
+    };
+    let temporal = match op {
+        _ if timed => None,
+        BinaryOp::Lt => Some(TemporalOp::Lt),
+        BinaryOp::Le => Some(TemporalOp::Le),
+        BinaryOp::Gt => Some(TemporalOp::Gt),
+        BinaryOp::Ge => Some(TemporalOp::Ge),
+        BinaryOp::Eq if mentions_timepoint(&lhs) || mentions_timepoint(&rhs) => {
+            Some(TemporalOp::Eq)
+        }
+        _ => None,
+    };
+    match temporal {
+        Some(op) if is_time_expr(&lhs) && is_time_expr(&rhs) => {
+            Body::Other(StatementKind::TemporalConstraint(TemporalConstraint {
+                lhs: *lhs,
+                op,
+                rhs: *rhs,
+            }))
+        }
+        _ => match op {
+            BinaryOp::Eq => Body::Assertion(AssertionKind::Equality {
+                lhs: *lhs,
+                rhs: *rhs,
+            }),
+            BinaryOp::Ne => Body::Assertion(AssertionKind::Inequality {
+                lhs: *lhs,
+                rhs: *rhs,
+            }),
+            _ => Body::Assertion(AssertionKind::BoolTerm(Expr {
+                span: e.span,
+                kind: ExprKind::Binary { op, lhs, rhs },
+            })),
+        },
     }
 }
 

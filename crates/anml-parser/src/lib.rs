@@ -5,7 +5,10 @@
 //!   every node has a [`Span`]) and the [`Diagnostic`]s found on the way. It
 //!   never fails and never panics: a broken file gives the items that could
 //!   be read and one diagnostic per independent error (the file is re-read
-//!   statement by statement after the first error).
+//!   statement by statement after the first error). The simple items that
+//!   fill large problem files are read by a hand-written reader, the rest
+//!   by the pest grammar (`anml.pest`); [`parse_with`] can have pest read
+//!   everything, with the same result.
 //! - [`print`] and [`format`] write a document back as canonical ANML; for
 //!   every document [`parse`] produces, parsing the printed text gives the
 //!   same document up to spans ([`Document::same_syntax`]).
@@ -22,6 +25,7 @@ pub mod ast;
 mod build;
 mod diagnostic;
 mod errors;
+mod fast;
 pub mod fileset;
 mod grammar;
 mod prescan;
@@ -66,26 +70,47 @@ impl Parsed {
     }
 }
 
+/// How [`parse_with`] reads a file. Every choice gives the same [`Parsed`]
+/// (the same nodes, spans and diagnostics); the choice exists for the tests
+/// that check this and for measuring the readers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ParseOptions {
+    /// Read the simple items that fill large problem files (`f(a) := v;`,
+    /// `[start] a.b := c;`, `instance T a, b;`, grounded actions) with a
+    /// hand-written reader and the rest with pest (the default, several
+    /// times faster on such files); `false` reads everything with pest.
+    pub fast_path: bool,
+}
+
+impl Default for ParseOptions {
+    fn default() -> Self {
+        ParseOptions { fast_path: true }
+    }
+}
+
 /// Parses the text of file `file`.
 pub fn parse(file: FileId, text: &str) -> Parsed {
+    parse_with(file, text, ParseOptions::default())
+}
+
+/// Parses the text of file `file` as `options` say.
+pub fn parse_with(file: FileId, text: &str, options: ParseOptions) -> Parsed {
     let scan = prescan::scan(file, text);
     // Pest reads the text with comments blanked out (see `anml.pest`).
     let blanked = prescan::blank_comments(text, &scan.comments);
     let text: &str = &blanked;
     let mut diagnostics = Vec::new();
-    let fast = if scan.has_errors() {
-        None
+    let items = if scan.has_errors() {
+        recover(file, text, &scan, &mut diagnostics)
     } else {
-        AnmlParser::parse(Rule::file, text).ok()
-    };
-    let items = match fast {
-        Some(mut pairs) => {
-            let mut builder = Builder::new(file, text, 0);
-            let items = builder.items(pairs.next().expect("file pair"));
-            diagnostics.extend(builder.diagnostics);
-            items
+        let mixed = options
+            .fast_path
+            .then(|| mixed(file, text, &scan, &mut diagnostics))
+            .flatten();
+        match mixed {
+            Some(items) => items,
+            None => whole(file, text, &scan, &mut diagnostics),
         }
-        None => recover(file, text, &scan, &mut diagnostics),
     };
     diagnostics.extend(scan.diagnostics);
     if items.is_empty() && diagnostics.is_empty() {
@@ -117,6 +142,80 @@ pub fn parse(file: FileId, text: &str) -> Parsed {
         },
         diagnostics,
     }
+}
+
+/// The whole file read by pest; on a syntax error, [`recover`].
+fn whole(
+    file: FileId,
+    text: &str,
+    scan: &prescan::Prescan,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Vec<Item> {
+    match AnmlParser::parse(Rule::file, text) {
+        Ok(mut pairs) => {
+            let mut builder = Builder::new(file, text, 0);
+            let items = builder.items(pairs.next().expect("file pair"));
+            diagnostics.extend(builder.diagnostics);
+            items
+        }
+        Err(_) => recover(file, text, scan, diagnostics),
+    }
+}
+
+/// The file read chunk by chunk (see [`prescan::Prescan::chunks`]): each
+/// chunk the fast reader takes is one item, each run of the other chunks is
+/// read by pest as a file of its own. `None` (nothing added to
+/// `diagnostics`) when pest fails on such a run: the file is then read
+/// [`whole`], which alone knows how to report.
+///
+/// Why this gives what [`whole`] gives: every chunk ends after a `;`, `}` or
+/// `)` at bracket depth 0, and the items of a run that reads on its own end
+/// at such a byte, where no rule of the grammar reads on; the fast reader
+/// takes a chunk only if pest would read it as one item, the same one.
+fn mixed(
+    file: FileId,
+    text: &str,
+    scan: &prescan::Prescan,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Option<Vec<Item>> {
+    let mut items = Vec::with_capacity(scan.chunks.len());
+    let mut reported = Vec::new();
+    let mut run: Option<Range<usize>> = None;
+    for chunk in &scan.chunks {
+        if fast::is_blank(text, chunk.clone()) {
+            continue;
+        }
+        if fast::read_item(file, text, chunk.clone(), &mut items) {
+            if let Some(r) = run.take() {
+                // The run comes before the item just read.
+                let item = items.pop().expect("the item just read");
+                pest_run(file, text, r, &mut items, &mut reported)?;
+                items.push(item);
+            }
+        } else {
+            run = Some(run.map_or(chunk.clone(), |r| r.start..chunk.end));
+        }
+    }
+    if let Some(run) = run {
+        pest_run(file, text, run, &mut items, &mut reported)?;
+    }
+    diagnostics.append(&mut reported);
+    Some(items)
+}
+
+/// Chunks `run` read by pest as a file; `None` on a syntax error.
+fn pest_run(
+    file: FileId,
+    text: &str,
+    run: Range<usize>,
+    items: &mut Vec<Item>,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Option<()> {
+    let mut pairs = AnmlParser::parse(Rule::file, &text[run.clone()]).ok()?;
+    let mut builder = Builder::new(file, text, run.start);
+    items.extend(builder.items(pairs.next().expect("file pair")));
+    diagnostics.append(&mut builder.diagnostics);
+    Some(())
 }
 
 /// The error path: every top-level statement parsed on its own, so that one
@@ -215,4 +314,38 @@ fn parse_with_detail(rule: Rule, text: &str) -> Result<(), pest::error::Error<Ru
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner());
     errors::with_error_detail(|| AnmlParser::parse(rule, text).map(|_| ()))
+}
+
+#[cfg(test)]
+#[path = "../../../tests/support/corpus.rs"]
+mod corpus;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bytes of `text` in chunks the fast reader takes.
+    fn fast_bytes(text: &str) -> usize {
+        let scan = prescan::scan(FileId(0), text);
+        let blanked = prescan::blank_comments(text, &scan.comments);
+        scan.chunks
+            .iter()
+            .filter(|c| fast::read_item(FileId(0), &blanked, (*c).clone(), &mut Vec::new()))
+            .map(|c| c.len())
+            .sum()
+    }
+
+    /// The fast path reads nearly all of the corpus (99.5 % of its bytes
+    /// when this was written), so that `tests/corpus.rs`, comparing the
+    /// default reader with pest alone, compares two readers.
+    #[test]
+    fn fast_path_reads_nearly_all_of_the_corpus() {
+        let (mut fast, mut total) = (0, 0);
+        for path in corpus::anml_files(&corpus::corpus_dir()) {
+            let text = std::fs::read_to_string(&path).expect("corpus file");
+            fast += fast_bytes(&text);
+            total += text.len();
+        }
+        assert!(fast * 100 >= total * 99, "{fast} of {total} bytes");
+    }
 }

@@ -1,12 +1,13 @@
 //! The FAPE corpus (`../shared/corpus/fape/`, 692 files): every file reads
-//! without error in the model its name implies, and every file survives
-//! parse → print → parse and `fmt` twice.
+//! without error in the model its name implies, every file survives
+//! parse → print → parse and `fmt` twice, and every file reads the same
+//! with the fast path as with pest alone.
 
 use std::path::Path;
 
 use anml_parser::ast::SpanMut;
 use anml_parser::fileset::{MissingDomain, model_files};
-use anml_parser::{FileId, Parsed, format, parse, print};
+use anml_parser::{FileId, ParseOptions, Parsed, format, parse, parse_with, print};
 
 #[path = "../../../tests/support/corpus.rs"]
 mod corpus;
@@ -133,4 +134,36 @@ fn round_trip_even_files() {
 #[test]
 fn round_trip_odd_files() {
     round_trip(1);
+}
+
+/// The default reader (fast path and pest) gives what pest alone gives:
+/// the same nodes with the same spans, the same diagnostics. Over every
+/// other file, from `first`. (That the fast path reads most of the corpus,
+/// so that this compares two readers, is a unit test of the crate.)
+fn fast_path_agrees(first: usize) {
+    let pest_only = ParseOptions { fast_path: false };
+    let mut failures = Vec::new();
+    for file in anml_files(&corpus_dir()).into_iter().skip(first).step_by(2) {
+        let text = read(&file);
+        let fast = parse(FileId(0), &text);
+        let pest = parse_with(FileId(0), &text, pest_only);
+        if fast.document != pest.document || fast.diagnostics != pest.diagnostics {
+            failures.push(file.display().to_string());
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "fast path differs:\n{}",
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn fast_path_agrees_even_files() {
+    fast_path_agrees(0);
+}
+
+#[test]
+fn fast_path_agrees_odd_files() {
+    fast_path_agrees(1);
 }
