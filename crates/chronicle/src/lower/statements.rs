@@ -1364,8 +1364,14 @@ impl<'a> Lowerer<'a> {
             ),
         };
         let (s, e) = (Time::at(start), Time::at(end));
+        // An action's or method's unannotated subtask is placed only by the
+        // constraints that name it, possibly outside the action's interval
+        // (`getVisa : GetVisa(b); end(getVisa) < start;`); φ0's lies in φ0.
+        let free = !p.timed && !inside && body.kind != BodyKind::Problem;
         let c = &mut body.chronicle.constraints;
-        if inside || p.contains || !p.timed {
+        if free {
+            // No constraint with the action's interval.
+        } else if inside || p.contains || !p.timed {
             c.push(Constraint::no_later(p.start, s));
             c.push(Constraint::no_later(e, p.end));
         } else if p.point {
