@@ -62,14 +62,21 @@ def has_validator():
 
 
 def validate(path, plan_json):
+    """Whether `anml-plan validate --plan PLAN PROBLEM` exits 0 (valid); 1 is
+    invalid, 2 an input error. One plan file per problem: `--jobs` runs
+    problems in threads of this one process."""
     if not HAS_VALIDATOR:
         return None
-    plan_file = os.path.join("/tmp", "anml-plan-bench-%d.json" % os.getpid())
+    name = os.path.relpath(path, CORPUS).replace(os.sep, "_")
+    plan_file = os.path.join("/tmp", "anml-plan-bench-%d-%s.json" % (os.getpid(), name))
     with open(plan_file, "w") as f:
         f.write(plan_json)
-    proc = subprocess.run(
-        [BINARY, "validate", "--plan", plan_file, path], capture_output=True, text=True
-    )
+    try:
+        proc = subprocess.run(
+            [BINARY, "validate", "--plan", plan_file, path], capture_output=True, text=True
+        )
+    finally:
+        os.remove(plan_file)
     return proc.returncode == 0
 
 

@@ -25,6 +25,8 @@ enum Command {
     Fmt(commands::fmt::Args),
     /// Plan: refine the problem's initial chronicle into a plan (TemPlan).
     Plan(commands::plan::Args),
+    /// Validate a plan (JSON or IPC text) against the model, independently of the planner.
+    Validate(commands::validate::Args),
     /// Simple temporal networks with uncertainty: controllability checks.
     #[command(subcommand)]
     Stnu(commands::stnu::Command),
@@ -37,6 +39,7 @@ fn main() -> ExitCode {
         Command::Chronicle(args) => commands::chronicle::run(args),
         Command::Fmt(args) => commands::fmt::run(args),
         Command::Plan(args) => commands::plan::run(args),
+        Command::Validate(args) => commands::validate::run(args),
         Command::Stnu(cmd) => commands::stnu::run(cmd),
     }
 }

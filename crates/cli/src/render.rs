@@ -1,7 +1,7 @@
 //! Diagnostics for people (rustc's layout, via annotate-snippets) and for
 //! programs (JSON). Both are pure: they return strings.
 
-use anml_parser::{Diagnostic, FileId, Label, Severity, Sources};
+use anml_parser::{Diagnostic, FileId, Label, Severity, Sources, Span};
 use annotate_snippets::renderer::DecorStyle;
 use annotate_snippets::{AnnotationKind, Group, Level, Renderer, Snippet};
 use serde_json::{Value, json};
@@ -174,13 +174,23 @@ pub fn render_json(sources: &Sources, diagnostics: &[Diagnostic]) -> String {
 }
 
 fn place(sources: &Sources, label: &Label) -> Value {
-    let start = sources.start(label.span);
-    let end = sources.end(label.span);
+    let mut place = span_json(sources, label.span);
+    place["label"] = json!(label.message);
+    place
+}
+
+/// Where `span` is: `{"file", "line", "column", "end": {"line", "column"}}`
+/// (1-based lines, columns in characters); `null` for a span of no file.
+pub fn span_json(sources: &Sources, span: Span) -> Value {
+    if sources.get(span.file).is_none() {
+        return Value::Null;
+    }
+    let start = sources.start(span);
+    let end = sources.end(span);
     json!({
-        "file": sources.name(label.span.file),
+        "file": sources.name(span.file),
         "line": start.line,
         "column": start.column,
         "end": { "line": end.line, "column": end.column },
-        "label": label.message,
     })
 }

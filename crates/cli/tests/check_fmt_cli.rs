@@ -167,6 +167,33 @@ fn fmt_prints_canonical_text_and_check_tells_formatted_from_not() {
 }
 
 #[test]
+fn fmt_reports_files_as_json() {
+    let messy = "type   Robot ;\n";
+    let dir = dir_with(
+        "fmt-json",
+        &[("m.anml", messy), ("ok.anml", "type Robot;\n")],
+    );
+    let (m, ok) = (dir.join("m.anml"), dir.join("ok.anml"));
+    let (code, stdout, _) = run(bin().args(["fmt", "--format", "json"]).arg(&m).arg(&ok));
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&stdout).expect("one JSON object");
+    assert_eq!(v["files"][0]["canonical"], false);
+    assert_eq!(v["files"][0]["formatted"], "type Robot;\n");
+    assert_eq!(v["files"][1]["canonical"], true);
+    assert_eq!(v["diagnostics"], serde_json::json!([]));
+    let (code, stdout, _) = run(bin().args(["fmt", "--check", "--format", "json"]).arg(&m));
+    assert_eq!(code, 1);
+    let v: serde_json::Value = serde_json::from_str(&stdout).expect("one JSON object");
+    assert_eq!(v["files"][0]["canonical"], false);
+    assert!(v["files"][0].get("formatted").is_none(), "{stdout}");
+    std::fs::write(&m, "type A\n").expect("write");
+    let (code, stdout, _) = run(bin().args(["fmt", "--format", "json"]).arg(&m));
+    assert_eq!(code, 1);
+    let v: serde_json::Value = serde_json::from_str(&stdout).expect("one JSON object");
+    assert_eq!(v["diagnostics"][0]["code"], "syntax");
+}
+
+#[test]
 fn fmt_refuses_broken_files() {
     let dir = dir_with("fmt-bad", &[("b.anml", "type A\n")]);
     let (code, stdout, stderr) = run(bin().arg("fmt").arg(dir.join("b.anml")));

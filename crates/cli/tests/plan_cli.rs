@@ -36,6 +36,25 @@ fn plan(args: &[&str], file: &Path) -> (i32, String, String) {
     )
 }
 
+/// Asserts that `anml-plan validate` accepts `plan` (JSON or IPC text) for `problem`.
+fn assert_valid(plan: &str, name: &str, problem: &Path) {
+    let path = model(name, plan);
+    let out = Command::new(env!("CARGO_BIN_EXE_anml-plan"))
+        .arg("validate")
+        .arg("--plan")
+        .arg(&path)
+        .arg(problem)
+        .output()
+        .expect("the binary runs");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "the plan does not validate:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 const UNREACHABLE: &str = "type Place;\ninstance Place a, b;\nfluent Place at;\n\
     action go(Place x, Place y) { [all] at == x :-> y; };\n\
     [start] at := a;\n[end] at == b;\n[end] at == a;\n";
@@ -55,6 +74,11 @@ fn solved_rovers_problem_writes_a_json_plan() {
     for a in actions {
         assert!(a["start"].as_i64().expect("start") <= a["end"].as_i64().expect("end"));
     }
+    assert_valid(
+        &out,
+        "rovers.plan.json",
+        &corpus("rovers_ipc5/rovers_ipc5.p01.pb.anml"),
+    );
 }
 
 #[test]
@@ -76,6 +100,8 @@ fn ipc_format_has_one_line_per_primitive_action() {
         assert!(time.parse::<i64>().is_ok(), "{line}");
         assert!(rest.contains(") ["), "{line}");
     }
+    assert_valid(&out, "rovers.plan.ipc", &file);
+    assert_valid(&json, "rovers-ipc-test.plan.json", &file);
 }
 
 #[test]

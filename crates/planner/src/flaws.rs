@@ -52,7 +52,8 @@ pub enum Resolver {
     },
     /// Insert a new action (or a method of a non-primitive action) whose
     /// change `change` (index in the template's S_T then T) supports the
-    /// assertion by a causal link. Never a `motivated` action.
+    /// assertion by a causal link. A `motivated` action inserted so is an
+    /// unmotivated action until a task takes it.
     InsertAction {
         /// The template to instantiate.
         template: Template,
@@ -72,6 +73,16 @@ pub enum Resolver {
         instance: usize,
         /// The task.
         task: usize,
+    },
+    /// Insert an instance of a method or action (refining no task) one of
+    /// whose subtasks the unmotivated action instance refines.
+    InsertParent {
+        /// The method or action.
+        template: Template,
+        /// The subtask's index in the method's chronicle.
+        subtask: usize,
+        /// The unmotivated action instance.
+        instance: usize,
     },
     /// Bind a variable to a value.
     Bind {
@@ -145,8 +156,13 @@ impl PartialPlan<'_> {
         for group in by_symbol {
             for (k, &i) in group.iter().enumerate() {
                 for &j in &group[k + 1..] {
+                    if self.safe_pairs.contains(&(i, j)) {
+                        continue;
+                    }
                     if self.separations(i, j).is_some() {
                         found.push((i, j));
+                    } else {
+                        self.mark_safe(i, j);
                     }
                 }
             }
@@ -198,10 +214,19 @@ impl PartialPlan<'_> {
                     if x == y {
                         return 0 <= m;
                     }
-                    if let (Some(l), Some(e)) = (p.stn.latest(y), p.stn.earliest(x))
+                    let (ex, ey) = (p.stn.earliest(x), p.stn.earliest(y));
+                    let (lx, ly) = (p.stn.latest(x), p.stn.latest(y));
+                    if let (Some(l), Some(e)) = (ly, ex)
                         && l - e <= m
                     {
                         return true;
+                    }
+                    // The earliest and the latest schedules are consistent:
+                    // if either has `y − x > m`, it is not entailed.
+                    if matches!((ex, ey), (Some(a), Some(b)) if b - a > m)
+                        || matches!((lx, ly), (Some(a), Some(b)) if b - a > m)
+                    {
+                        return false;
                     }
                     p.stn.distance(x, y).is_some_and(|d| d <= m)
                 };
@@ -269,18 +294,7 @@ impl PartialPlan<'_> {
                     })
                     .collect()
             }
-            Flaw::UnmotivatedAction(i) => {
-                let task = self.prep.model.action(self.instances[i].action).task;
-                (0..self.tasks.len())
-                    .filter(|&t| {
-                        self.tasks[t].refined_by.is_none() && self.tasks[t].task.task == task
-                    })
-                    .map(|t| Resolver::Motivate {
-                        instance: i,
-                        task: t,
-                    })
-                    .collect()
-            }
+            Flaw::UnmotivatedAction(i) => self.motivations(i),
             Flaw::UnboundVariable(v) => self
                 .bindings
                 .domain(v as u32)
@@ -391,6 +405,37 @@ impl PartialPlan<'_> {
         out
     }
 
+    /// The resolvers of an unmotivated action instance: an open task of its
+    /// action takes it, or a new parent method whose subtask it refines.
+    fn motivations(&self, i: usize) -> Vec<Resolver> {
+        let model = self.prep.model;
+        let inst = &self.instances[i];
+        let action = model.action(inst.action);
+        let mut out: Vec<Resolver> = (0..self.tasks.len())
+            .filter(|&t| {
+                self.tasks[t].refined_by.is_none() && self.tasks[t].task.task == action.task
+            })
+            .map(|t| Resolver::Motivate {
+                instance: i,
+                task: t,
+            })
+            .collect();
+        for &(template, subtask) in &self.prep.parents[action.task.index()] {
+            let sub = &self.prep.chronicle(template).tasks[subtask];
+            let fits = sub.args.iter().zip(&action.parameters).all(|(a, p)| {
+                self.template_term_fits(template, *a, Term::Var(inst.renaming.var(*p)))
+            });
+            if fits {
+                out.push(Resolver::InsertParent {
+                    template,
+                    subtask,
+                    instance: i,
+                });
+            }
+        }
+        out
+    }
+
     fn supports(&self, a: usize) -> Vec<Resolver> {
         let alpha = &self.assertions[a].assertion;
         let Some(needed) = alpha.start_value() else {
@@ -451,6 +496,12 @@ impl PartialPlan<'_> {
         out
     }
 
+    /// Whether `resolver` inserts a `motivated` action as a supporter.
+    pub(crate) fn inserts_motivated(&self, resolver: &Resolver) -> bool {
+        matches!(resolver, Resolver::InsertAction { template, .. }
+            if self.prep.model.action(self.prep.action_of(*template)).motivated)
+    }
+
     /// Applies `resolver` in a new decision level and propagates. Returns
     /// `false`, leaving the plan as it was, when the result is inconsistent
     /// (or squeezes a contingent duration, unless controllability is ignored).
@@ -471,6 +522,11 @@ impl PartialPlan<'_> {
                 constraints.iter().try_for_each(|c| self.add_constraint(c))
             }
             Resolver::Motivate { instance, task } => self.motivate(*instance, *task),
+            Resolver::InsertParent {
+                template,
+                subtask,
+                instance,
+            } => self.insert_parent(*template, *subtask, *instance),
             Resolver::Bind { variable, value } => match self.prep.values.universe.index(*value) {
                 Some(x) => self.bind(*variable as u32, x),
                 None => Err(crate::state::Dead),

@@ -5,12 +5,19 @@
 //! constraint on each action instance's parameters) and rank partial plans by
 //! the h_add cost of their open goals plus their unrefined tasks.
 //!
+//! The relaxation is temporal: an effect of an action needs only the
+//! conditions that the action's own constraints place strictly before the
+//! effect's value appears (a condition that may come after it, such as a
+//! lifted bomb that must be defused before the lift ends, may be achieved
+//! with that very effect). It stays an over-approximation of what a plan
+//! can reach, so pruning by it loses no plan.
+//!
 //! Grounding is capped ([`MAX_GROUND_ACTIONS`]); beyond it the heuristic falls
 //! back to counting open goals and tasks, with no pruning.
 
 use std::collections::HashMap;
 
-use chronicle::{Chronicle, Constraint, Model, Term};
+use chronicle::{Chronicle, Constraint, Delay, Model, TemporalConstraint, Term, Time};
 
 use crate::bindings::{Arg, Domain, Values};
 use crate::state::PartialPlan;
@@ -21,9 +28,85 @@ pub(crate) const MAX_GROUND_ACTIONS: usize = 200_000;
 /// A ground fluent: state variable, argument values, value (value indices).
 type Fluent = (usize, Vec<u32>, u32);
 
-/// A ground action: precondition and effect fluents, its template, the
+/// A ground action: its condition fluents, its effect fluents each with the
+/// conditions it needs (positions in the first list), its template, the
 /// values of its parameters.
-type GroundAction = (Vec<usize>, Vec<usize>, usize, Vec<u32>);
+type GroundAction = (Vec<usize>, Vec<(usize, Vec<usize>)>, usize, Vec<u32>);
+
+/// For each effect of `ch` (position in `all_assertions()`), the conditions
+/// (positions in `assertions`) that necessarily start strictly before the
+/// effect's value appears, by the chronicle's constant temporal constraints
+/// (Floyd–Warshall on its few timepoints; variable delays are ignored, which
+/// only drops conditions and keeps the relaxation sound).
+fn conditions_before(ch: &Chronicle, duration: &Constraint) -> Vec<Vec<usize>> {
+    let n = ch.timepoints.len();
+    const INF: i64 = i64::MAX / 4;
+    // d[x][y]: the least known upper bound of y − x.
+    let mut d = vec![vec![INF; n]; n];
+    for (x, row) in d.iter_mut().enumerate() {
+        row[x] = 0;
+    }
+    let mut post = |t: &TemporalConstraint| {
+        let (f, to) = (t.from.index(), t.to.index());
+        if let Some(Delay::Const(m)) = t.max {
+            d[f][to] = d[f][to].min(m);
+        }
+        if let Some(Delay::Const(m)) = t.min {
+            d[to][f] = d[to][f].min(-m);
+        }
+    };
+    let temporal = |c: &Constraint| match c {
+        Constraint::Temporal(t) => Some(*t),
+        Constraint::Contingent(l) => Some(TemporalConstraint {
+            from: l.from,
+            to: l.to,
+            min: Some(l.min),
+            max: Some(l.max),
+        }),
+        _ => None,
+    };
+    for c in ch.constraints.iter().chain(std::iter::once(duration)) {
+        if let Some(t) = temporal(c) {
+            post(&t);
+        }
+    }
+    for a in ch.all_assertions() {
+        if let Some(t) = temporal(&a.implied_constraint()) {
+            post(&t);
+        }
+    }
+    for k in 0..n {
+        for i in 0..n {
+            if d[i][k] == INF {
+                continue;
+            }
+            for j in 0..n {
+                let via = d[i][k].saturating_add(d[k][j]);
+                if via < d[i][j] {
+                    d[i][j] = via;
+                }
+            }
+        }
+    }
+    // `a < b` is entailed when the greatest `a − b` is at most −1 (integer
+    // time). Not `≤`: a condition at the very instant an effect appears may
+    // be achieved at that instant by an effect that needs this one.
+    let before = |a: Time, b: Time| {
+        let bound = d[b.timepoint.index()][a.timepoint.index()];
+        bound < INF && bound + a.offset - b.offset < 0
+    };
+    ch.all_assertions()
+        .map(|e| {
+            let appears = if e.is_change() { e.end } else { e.start };
+            ch.assertions
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.start_value().is_some() && before(c.start, appears))
+                .map(|(i, _)| i)
+                .collect()
+        })
+        .collect()
+}
 
 /// The result of the reachability analysis.
 #[derive(Clone, Debug)]
@@ -195,6 +278,7 @@ impl Reachability {
                 continue;
             }
             let ch = &template.chronicle;
+            let needs = conditions_before(ch, &template.duration_constraint());
             let mut out = Vec::new();
             let complete = ground_chronicle(
                 model,
@@ -219,23 +303,29 @@ impl Reachability {
                         a.state_variable.args.iter().map(|&t| term(t)).collect();
                     Some((a.state_variable.state_variable.index(), args?, term(v)?))
                 };
-                let mut eff = Vec::new();
-                for a in ch.all_assertions() {
-                    if (a.is_change() || ch.supported.contains(a))
-                        && let Some(f) = fluent(a, a.end_value())
-                    {
-                        eff.push(fluent_of(f, &mut index, &mut cost));
-                    }
-                }
+                // Conditions, by their position in `ch.assertions`.
                 let mut pre = Vec::new();
-                for a in &ch.assertions {
+                let mut position = vec![None; ch.assertions.len()];
+                for (k, a) in ch.assertions.iter().enumerate() {
                     if let Some(v) = a.start_value()
                         && let Some(f) = fluent(a, v)
                     {
+                        position[k] = Some(pre.len());
+                        pre.push(fluent_of(f, &mut index, &mut cost));
+                    }
+                }
+                let mut eff = Vec::new();
+                for (k, a) in ch.all_assertions().enumerate() {
+                    if (a.is_change() || ch.supported.contains(a))
+                        && let Some(f) = fluent(a, a.end_value())
+                    {
                         let f = fluent_of(f, &mut index, &mut cost);
-                        if !eff.contains(&f) {
-                            pre.push(f);
-                        }
+                        let needed = needs[k]
+                            .iter()
+                            .filter_map(|&c| position[c])
+                            .filter(|&p| pre[p] != f)
+                            .collect();
+                        eff.push((f, needed));
                     }
                 }
                 let params = template
@@ -250,16 +340,13 @@ impl Reachability {
         loop {
             let mut changed = false;
             for (pre, eff, _, _) in &actions {
-                let mut c: u64 = 1;
-                for &p in pre {
-                    c = c.saturating_add(cost[p]);
-                }
-                if c >= u64::MAX / 2 {
-                    continue;
-                }
-                for &e in eff {
-                    if c < cost[e] {
-                        cost[e] = c;
+                for (e, needed) in eff {
+                    let mut c: u64 = 1;
+                    for &p in needed {
+                        c = c.saturating_add(cost[pre[p]]);
+                    }
+                    if c < u64::MAX / 2 && c < cost[*e] {
+                        cost[*e] = c;
                         changed = true;
                     }
                 }

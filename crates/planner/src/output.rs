@@ -78,10 +78,14 @@ pub struct PlannedAction {
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Refinement {
-    /// Directly by a primitive action.
+    /// By an action template's own chronicle: a primitive action, or an
+    /// action without methods whose body has subtasks.
     Action {
         /// The action's id in [`Plan::actions`].
         action: usize,
+        /// The subtasks of the action's body, refined in turn (empty for a
+        /// primitive).
+        subtasks: Vec<PlanTaskNode>,
     },
     /// By a method of the action `action`, into subtasks.
     Method {
@@ -109,6 +113,10 @@ pub struct PlanTaskNode {
     pub end: i64,
     /// How it is refined.
     pub refinement: Refinement,
+    /// `true` for a root that is no task of φ0 but an action the planner
+    /// inserted (to support an assertion, or as the parent of a motivated
+    /// action), shown as the task of that action.
+    pub inserted: bool,
 }
 
 /// A causal link of the plan.
@@ -275,22 +283,28 @@ impl PartialPlan<'_> {
         Ok(net)
     }
 
-    fn task_node(&self, t: usize, action_id: &[usize]) -> Option<PlanTaskNode> {
-        let task = &self.tasks[t];
-        let inst = task.refined_by?;
-        let refinement = match self.instances[inst].template {
+    /// How instance `inst` refines its task, with its subtasks.
+    fn refinement(&self, inst: usize, action_id: &[usize]) -> Refinement {
+        let subtasks = (0..self.tasks.len())
+            .filter(|&s| self.tasks[s].owner == Some(inst))
+            .filter_map(|s| self.task_node(s, action_id))
+            .collect();
+        match self.instances[inst].template {
             Template::Action(_) => Refinement::Action {
                 action: action_id[inst],
+                subtasks,
             },
             Template::Method(m) => Refinement::Method {
                 method: self.prep.model.method(m).name.clone(),
                 action: action_id[inst],
-                subtasks: (0..self.tasks.len())
-                    .filter(|&s| self.tasks[s].owner == Some(inst))
-                    .filter_map(|s| self.task_node(s, action_id))
-                    .collect(),
+                subtasks,
             },
-        };
+        }
+    }
+
+    fn task_node(&self, t: usize, action_id: &[usize]) -> Option<PlanTaskNode> {
+        let task = &self.tasks[t];
+        let inst = task.refined_by?;
         Some(PlanTaskNode {
             task: self.prep.model.task(task.task.task).name.clone(),
             label: task.task.label.clone(),
@@ -302,8 +316,38 @@ impl PartialPlan<'_> {
                 .collect(),
             start: self.time_of(task.task.start),
             end: self.time_of(task.task.end),
-            refinement,
+            refinement: self.refinement(inst, action_id),
+            inserted: false,
         })
+    }
+
+    /// The hierarchy root of an inserted instance that has subtasks.
+    fn inserted_node(&self, inst: usize, action_id: &[usize]) -> PlanTaskNode {
+        let i = &self.instances[inst];
+        let action = self.prep.model.action(i.action);
+        PlanTaskNode {
+            task: self.prep.model.task(action.task).name.clone(),
+            label: None,
+            arguments: action
+                .parameters
+                .iter()
+                .map(|&p| self.plan_value(self.value_of(Term::Var(i.renaming.var(p)))))
+                .collect(),
+            start: self.time_of(i.start),
+            end: self.time_of(i.end),
+            refinement: self.refinement(inst, action_id),
+            inserted: true,
+        }
+    }
+
+    /// Whether instance `i` has subtasks (a method, or an action whose body
+    /// has tasks): it is refined, not dispatched.
+    fn has_subtasks(&self, i: usize) -> bool {
+        !self
+            .prep
+            .chronicle(self.instances[i].template)
+            .tasks
+            .is_empty()
     }
 
     fn window_of(&self, tp: chronicle::TimepointId) -> (i64, Option<i64>) {
@@ -347,7 +391,7 @@ impl PartialPlan<'_> {
                         .iter()
                         .map(|&p| self.plan_value(self.value_of(Term::Var(inst.renaming.var(p)))))
                         .collect(),
-                    primitive: matches!(inst.template, Template::Action(_)),
+                    primitive: !self.has_subtasks(i),
                     start: self.time_of(inst.start),
                     end: self.time_of(inst.end),
                     start_window: self.window_of(inst.start),
@@ -364,6 +408,12 @@ impl PartialPlan<'_> {
         let hierarchy = (0..self.tasks.len())
             .filter(|&t| self.tasks[t].owner.is_none())
             .filter_map(|t| self.task_node(t, &action_id))
+            .chain(
+                order
+                    .iter()
+                    .filter(|&&i| self.instances[i].refines.is_none() && self.has_subtasks(i))
+                    .map(|&i| self.inserted_node(i, &action_id)),
+            )
             .collect();
         let owner_action = |a: usize| self.assertions[a].owner.map(|i| action_id[i]);
         let causal_links = self

@@ -20,9 +20,22 @@ struct Node {
     parent: u32,
     resolver: Option<Resolver>,
     depth: u32,
+    /// Added to the node's rank: its path inserted `motivated` actions as
+    /// supporters in a problem with a task network.
+    penalty: u64,
 }
 
 const ROOT: u32 = u32::MAX;
+
+/// The rank added per `motivated` action inserted as a supporter when φ0
+/// has tasks: such problems mean their motivated actions to come from
+/// refining tasks, so best-first tries that first, and flaw selection does
+/// not count these resolvers (still complete: the penalised nodes stay
+/// open). Measured on the corpus: without it, `docks-hier/hier.1`,
+/// `race.arms_to_side1` and `brackets.1` are not solved in 10 s; with it
+/// they are, as are the goal-only `docks-hier-pers.1` and
+/// `international-travel.1`, which need the insertion.
+const MOTIVATED_INSERTION_PENALTY: u64 = 100;
 
 /// The open nodes, in the order the strategy explores them.
 enum Open {
@@ -76,19 +89,24 @@ fn goto(
 /// order of [`PartialPlan::flaws`]: threats first), else a threat, else the
 /// fewest resolvers. Stopping at the first single-resolver flaw measured 32%
 /// faster on the dock-worker-robots problem than scanning every flaw.
-fn select(plan: &mut PartialPlan<'_>, flaws: &[Flaw]) -> (Flaw, Vec<Resolver>) {
+fn select(plan: &mut PartialPlan<'_>, flaws: &[Flaw], hierarchical: bool) -> (Flaw, Vec<Resolver>) {
     let mut best: Option<((u8, usize), Flaw, Vec<Resolver>)> = None;
     for f in flaws {
         let rs = plan.resolvers(f);
-        let class = if rs.len() <= 1 {
+        // Penalised resolvers do not count (see `MOTIVATED_INSERTION_PENALTY`).
+        let n = rs
+            .iter()
+            .filter(|r| !(hierarchical && plan.inserts_motivated(r)))
+            .count();
+        let class = if n <= 1 {
             0
         } else if matches!(f, Flaw::ConflictingAssertions(..)) {
             1
         } else {
             2
         };
-        let key = (class, rs.len());
-        let forced = rs.len() <= 1;
+        let key = (class, n);
+        let forced = n <= 1;
         if best.as_ref().is_none_or(|(k, _, _)| key < *k) {
             best = Some((key, f.clone(), rs));
         }
@@ -124,7 +142,9 @@ pub fn plan(
         parent: ROOT,
         resolver: None,
         depth: 0,
+        penalty: 0,
     }];
+    let hierarchical = !model.problem().tasks.is_empty();
     let mut open = match config.strategy {
         Strategy::BestFirst => Open::Best(BinaryHeap::from([Reverse((0, Reverse(0), 0))])),
         Strategy::DepthFirst => Open::Depth(vec![0]),
@@ -178,7 +198,7 @@ pub fn plan(
             let stats = finish(stats);
             return Ok(Outcome::Solved(Box::new(plan.to_plan(stats))));
         }
-        let (_, resolvers) = select(&mut plan, &flaws);
+        let (_, resolvers) = select(&mut plan, &flaws, hierarchical);
         let depth = nodes[id as usize].depth + 1;
         let mut children = Vec::new();
         for r in resolvers {
@@ -193,12 +213,19 @@ pub fn plan(
                 stats.nodes_generated += 1;
                 stats.max_depth = stats.max_depth.max(u64::from(depth));
                 let child = nodes.len() as u32;
+                let penalty = nodes[id as usize].penalty
+                    + if hierarchical && plan.inserts_motivated(&r) {
+                        MOTIVATED_INSERTION_PENALTY
+                    } else {
+                        0
+                    };
                 nodes.push(Node {
                     parent: id,
                     resolver: Some(r),
                     depth,
+                    penalty,
                 });
-                children.push((g + weight * h, h, child));
+                children.push((g + weight * h + penalty, h, child));
             }
         }
         match &mut open {

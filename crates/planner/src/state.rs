@@ -36,7 +36,13 @@ pub(crate) struct Prepared<'m> {
     problem_domains: Vec<Domain>,
     /// Per state variable: the templates that may be inserted to support an
     /// assertion on it, with the index of their change in `all_assertions()`.
+    /// A `motivated` action is one of them: inserted, it is an unmotivated
+    /// action until a task (existing, or of a new parent) takes it.
     pub(crate) producers: Vec<Vec<(Template, usize)>>,
+    /// Per task: the methods and actions (without methods) with a subtask of
+    /// it, with the subtask's index in their chronicle (the parents a
+    /// motivated action may get).
+    pub(crate) parents: Vec<Vec<(Template, usize)>>,
     /// Per task: the state variables its refinements (transitively) change.
     pub(crate) task_changes: Vec<Vec<bool>>,
     /// The reachability analysis (`None`: grounding was capped).
@@ -225,9 +231,6 @@ impl<'m> Prepared<'m> {
         }
         let mut producers = vec![Vec::new(); model.state_variables().len()];
         for (i, a) in model.actions().iter().enumerate() {
-            if a.motivated {
-                continue;
-            }
             let id = model
                 .action_by_name(&a.name)
                 .expect("the action is in the model");
@@ -249,6 +252,28 @@ impl<'m> Prepared<'m> {
                 }
             }
         }
+        let task_changes = task_changes(model);
+        let mut parents = vec![Vec::new(); model.tasks().len()];
+        for task in model.tasks() {
+            let task = model
+                .task_by_name(&task.name)
+                .expect("the task is in the model");
+            let templates = model.methods_of(task).map(Template::Method).chain(
+                model
+                    .actions_of(task)
+                    .filter(|&a| model.is_primitive(a))
+                    .map(Template::Action),
+            );
+            for t in templates {
+                let ch = match t {
+                    Template::Action(a) => &model.action(a).chronicle,
+                    Template::Method(m) => &model.method(m).chronicle,
+                };
+                for (k, sub) in ch.tasks.iter().enumerate() {
+                    parents[sub.task.index()].push((t, k));
+                }
+            }
+        }
         Ok(Prepared {
             model,
             values,
@@ -257,7 +282,8 @@ impl<'m> Prepared<'m> {
             method_domains,
             problem_domains,
             producers,
-            task_changes: task_changes(model),
+            parents,
+            task_changes,
             reach,
             reachable_table,
         })
@@ -386,6 +412,8 @@ impl From<crate::bindings::Wipeout> for Dead {
 
 #[derive(Clone, Copy, Debug)]
 enum Undo {
+    /// A pair of assertions was found unable to conflict.
+    Safe(usize, usize),
     Supported(usize),
     Refined(usize),
     Motivated(usize),
@@ -435,6 +463,11 @@ pub struct PartialPlan<'m> {
     problem_renaming: Renaming,
     trail: Vec<Undo>,
     levels: Vec<Level>,
+    /// Pairs of assertions `(i, j)`, `i < j`, found unable to conflict (some
+    /// separation entailed, or arguments that cannot unify). Constraints
+    /// only grow below a node, so a pair stays safe until the level that
+    /// found it is undone (it is on the trail).
+    pub(crate) safe_pairs: std::collections::HashSet<(usize, usize)>,
 }
 
 impl<'m> PartialPlan<'m> {
@@ -473,6 +506,7 @@ impl<'m> PartialPlan<'m> {
             },
             trail: Vec::new(),
             levels: Vec::new(),
+            safe_pairs: std::collections::HashSet::new(),
             stn,
         };
         plan.chronicle.variables.clear();
@@ -630,6 +664,9 @@ impl<'m> PartialPlan<'m> {
         };
         while self.trail.len() > l.trail {
             match self.trail.pop() {
+                Some(Undo::Safe(i, j)) => {
+                    self.safe_pairs.remove(&(i, j));
+                }
                 Some(Undo::Supported(a)) => self.assertions[a].link = None,
                 Some(Undo::Refined(t)) => self.tasks[t].refined_by = None,
                 Some(Undo::Motivated(i)) => self.instances[i].refines = None,
@@ -1024,8 +1061,21 @@ impl<'m> PartialPlan<'m> {
         self.link(first + change, supported)
     }
 
-    /// Lets instance `instance` (a motivated action given in φ0) be the
-    /// refinement of task `task`.
+    /// Adds an instance of `template` (refining no task) whose
+    /// subtask number `subtask` is refined by instance `instance`.
+    pub(crate) fn insert_parent(
+        &mut self,
+        template: Template,
+        subtask: usize,
+        instance: usize,
+    ) -> Result<(), Dead> {
+        let first = self.tasks.len();
+        self.instantiate(template, None, None, None)?;
+        self.motivate(instance, first + subtask)
+    }
+
+    /// Lets instance `instance` (of a motivated action, refining no task yet)
+    /// be the refinement of task `task`.
     pub(crate) fn motivate(&mut self, instance: usize, task: usize) -> Result<(), Dead> {
         let t = self.tasks[task].task.clone();
         let inst = self.instances[instance].clone();
@@ -1044,6 +1094,13 @@ impl<'m> PartialPlan<'m> {
         self.instances[instance].refines = Some(task);
         self.trail.push(Undo::Motivated(instance));
         Ok(())
+    }
+
+    /// Records that assertions `i < j` can no longer conflict below this
+    /// decision level.
+    pub(crate) fn mark_safe(&mut self, i: usize, j: usize) {
+        self.safe_pairs.insert((i, j));
+        self.trail.push(Undo::Safe(i, j));
     }
 
     /// Binds variable `var` to value index `value`.

@@ -224,7 +224,20 @@ fn a_motivated_action_given_in_the_problem_must_refine_a_task() {
         .unwrap();
     // While the deliver task is open, the flaw waits.
     assert_eq!(pp.flaws(), vec![Flaw::UnrefinedTask(0)]);
-    assert!(pp.resolvers(&Flaw::UnmotivatedAction(0)).is_empty());
+    // No `drive` task is open yet: its resolvers insert a parent, a method
+    // with a `drive` subtask.
+    let parents = pp.resolvers(&Flaw::UnmotivatedAction(0));
+    assert!(!parents.is_empty());
+    for r in &parents {
+        let Resolver::InsertParent {
+            template, instance, ..
+        } = r
+        else {
+            panic!("{r:?} is not a parent insertion");
+        };
+        assert_eq!(*instance, 0);
+        assert!(matches!(template, planner::Template::Method(_)));
+    }
     let refine = pp.resolvers(&Flaw::UnrefinedTask(0))[1].clone();
     assert!(pp.apply(&refine));
     // The drive task may be refined by a new drive or by the given one.
@@ -248,7 +261,20 @@ fn a_motivated_action_given_in_the_problem_must_refine_a_task() {
     assert!(pp.apply(&rs[0]));
     assert!(pp.apply(&signal));
     assert!(pp.flaws().contains(&Flaw::UnmotivatedAction(0)));
-    assert!(pp.resolvers(&Flaw::UnmotivatedAction(0)).is_empty());
+    // No `drive` task is open yet: its resolvers insert a parent, a method
+    // with a `drive` subtask.
+    let parents = pp.resolvers(&Flaw::UnmotivatedAction(0));
+    assert!(!parents.is_empty());
+    for r in &parents {
+        let Resolver::InsertParent {
+            template, instance, ..
+        } = r
+        else {
+            panic!("{r:?} is not a parent insertion");
+        };
+        assert_eq!(*instance, 0);
+        assert!(matches!(template, planner::Template::Method(_)));
+    }
     // And the planner finds the whole plan with it.
     let config = PlannerConfig {
         controllability: Controllability::None,

@@ -1,10 +1,14 @@
+//! `anml-plan fmt`: prints ANML files in canonical form, or (`--check`) tells
+//! which are not; with `--format json`, one object describing each file.
+
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anml_parser::{format, parse};
-use anml_plan::render::{render_text, summary};
+use anml_plan::render::{render_json, render_text, summary};
 use anml_plan::sources::load_files;
+use serde_json::{Value, json};
 
 use crate::exit;
 
@@ -17,13 +21,27 @@ pub struct Args {
     /// canonical form.
     #[arg(long)]
     check: bool,
+    /// Output: `text` (the canonical text on stdout, problems on stderr) or
+    /// `json` (one object on stdout: each file, whether it is canonical, its
+    /// canonical text unless `--check`, and the diagnostics).
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Format {
+    Text,
+    Json,
 }
 
 pub fn run(args: Args) -> ExitCode {
     let model = match load_files(&args.files) {
         Ok(model) => model,
         Err(e) => {
-            eprintln!("error: {e}");
+            match args.format {
+                Format::Text => eprintln!("error: {e}"),
+                Format::Json => println!("{}", json!({"files": [], "error": e.to_string()})),
+            }
             return exit::code(exit::USAGE);
         }
     };
@@ -38,7 +56,37 @@ pub fn run(args: Args) -> ExitCode {
             formatted.push((file, format(&parsed.document, text)));
         }
     }
-    if diagnostics.iter().any(|d| d.is_error()) {
+    let broken = diagnostics.iter().any(|d| d.is_error());
+    let unformatted: Vec<&str> = formatted
+        .iter()
+        .filter(|(file, text)| model.sources.text(*file) != text)
+        .map(|(file, _)| model.sources.name(*file))
+        .collect();
+    if args.format == Format::Json {
+        let files: Vec<Value> = formatted
+            .iter()
+            .map(|(file, text)| {
+                let mut entry = json!({
+                    "file": model.sources.name(*file),
+                    "canonical": model.sources.text(*file) == text,
+                });
+                if !args.check && !broken {
+                    entry["formatted"] = json!(text);
+                }
+                entry
+            })
+            .collect();
+        let diagnostics: Value =
+            serde_json::from_str(&render_json(&model.sources, &diagnostics)).unwrap_or(Value::Null);
+        let out = json!({"files": files, "diagnostics": diagnostics});
+        let text = serde_json::to_string_pretty(&out).unwrap_or_else(|_| "{}".into());
+        if writeln!(std::io::stdout().lock(), "{text}").is_err() {
+            return exit::code(exit::USAGE);
+        }
+        let failed = broken || (args.check && !unformatted.is_empty());
+        return exit::code(if failed { exit::FAILED } else { exit::OK });
+    }
+    if broken {
         let mut err = std::io::stderr().lock();
         let color = err.is_terminal();
         let _ = write!(err, "{}", render_text(&model.sources, &diagnostics, color));
@@ -48,11 +96,6 @@ pub fn run(args: Args) -> ExitCode {
         return exit::code(exit::FAILED);
     }
     if args.check {
-        let unformatted: Vec<&str> = formatted
-            .iter()
-            .filter(|(file, text)| model.sources.text(*file) != text)
-            .map(|(file, _)| model.sources.name(*file))
-            .collect();
         for name in &unformatted {
             eprintln!("not formatted: {name}");
         }

@@ -5,3 +5,4 @@ pub mod chronicle;
 pub mod fmt;
 pub mod plan;
 pub mod stnu;
+pub mod validate;

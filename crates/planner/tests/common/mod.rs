@@ -236,9 +236,12 @@ pub fn relation(m: &mut Model, name: &str, params: &[ValueType], rows: &[&[&str]
     c
 }
 
-/// Plans and returns the plan, checked by [`check::validate`].
+/// Plans and returns the plan, checked by [`check::validate`] and by the
+/// independent validator (crate `validator`) on the plan's JSON, under the
+/// controllability the planner was asked for.
 pub fn solve(model: &Model, config: &PlannerConfig) -> Plan {
     let outcome = planner::plan(model, config, &mut |_| {}).expect("a model the planner handles");
+    let json = serde_json::to_string(&outcome).expect("the outcome serializes");
     let Outcome::Solved(plan) = outcome else {
         panic!("expected a plan, got {outcome:?}");
     };
@@ -246,6 +249,21 @@ pub fn solve(model: &Model, config: &PlannerConfig) -> Plan {
     if let Err(e) = check::validate(model, &plan, dynamic) {
         panic!("invalid plan: {e}\n{plan:#?}");
     }
+    let input = validator::PlanInput::from_json(&json).expect("the validator reads the plan");
+    let options = validator::Options {
+        controllability: match config.controllability {
+            planner::Controllability::None => validator::Controllability::None,
+            planner::Controllability::Pseudo => validator::Controllability::Pseudo,
+            planner::Controllability::Dynamic => validator::Controllability::Dynamic,
+        },
+        sources: None,
+    };
+    let report = validator::validate(model, &input, &options).expect("a readable plan");
+    assert!(
+        report.is_valid(),
+        "the validator rejects the plan: {:#?}\n{json}",
+        report.failures
+    );
     *plan
 }
 

@@ -1,0 +1,156 @@
+//! Small ANML models for resolvers and analyses that the Rust-built models
+//! do not exercise: a `motivated` primitive inserted as a supporter and given
+//! a new parent, a subtask placed outside its action's interval, and
+//! required concurrency (an effect that needs a condition coming after it).
+
+mod common;
+
+use anml_parser::Sources;
+use chronicle::Model;
+use common::{primitives, solve};
+use planner::{Outcome, PlannerConfig, Refinement};
+
+fn model(text: &str) -> Model {
+    let mut sources = Sources::new();
+    let id = sources.add("test.anml", text);
+    let lowered = chronicle::parse_and_lower(&sources, &[id]);
+    let errors: Vec<_> = lowered
+        .diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .collect();
+    assert!(errors.is_empty(), "{errors:?}");
+    lowered.model.expect("a model")
+}
+
+fn config() -> PlannerConfig {
+    PlannerConfig {
+        max_nodes: Some(20_000),
+        ..PlannerConfig::default()
+    }
+}
+
+/// `put` is motivated and only `job` has it as a subtask: the goal is
+/// supported by a new `put`, which gets a new `job` as its parent.
+const MOTIVATED: &str = "
+type Item;
+predicate placed(Item i);
+predicate ready(Item i);
+action put(Item i) {
+  motivated;
+  duration := 2;
+  [all] ready(i) == true;
+  [end] placed(i) := true;
+};
+action job(Item i) {
+  [all] contains p : put(i);
+};
+instance Item a, b;
+[start] { ready(a) := true; ready(b) := false; placed(a) := false; placed(b) := false; };
+[end] placed(a) == true;
+";
+
+#[test]
+fn a_motivated_supporter_gets_a_new_parent() {
+    let m = model(MOTIVATED);
+    let plan = solve(&m, &config());
+    assert_eq!(primitives(&plan), vec!["put(a)"]);
+    let job = plan
+        .actions
+        .iter()
+        .find(|a| a.name == "job")
+        .expect("a job");
+    let put = plan.actions.iter().find(|a| a.name == "put").unwrap();
+    assert!(job.start <= put.start && put.end <= job.end, "{plan:#?}");
+    // The inserted parent is in the hierarchy with the put as its child.
+    let node = plan
+        .hierarchy
+        .iter()
+        .find(|n| n.task == "job")
+        .expect("the inserted job is a root of the hierarchy");
+    assert!(node.inserted);
+    let Refinement::Action { subtasks, .. } = &node.refinement else {
+        panic!("job is refined into put: {node:?}");
+    };
+    assert!(matches!(
+        subtasks[..],
+        [ref s] if s.task == "put" && matches!(s.refinement, Refinement::Action { action, ref subtasks } if action == put.id && subtasks.is_empty())
+    ));
+}
+
+#[test]
+fn a_motivated_supporter_without_a_possible_parent_is_unsolvable() {
+    // `job` can only take item b, which is not ready.
+    let text = MOTIVATED.replace("action job(Item i) {", "action job(Item i) {\n  i == b;");
+    let m = model(&text);
+    let outcome = planner::plan(&m, &config(), &mut |_| {}).unwrap();
+    assert!(matches!(outcome, Outcome::Unsolvable { .. }), "{outcome:?}");
+}
+
+/// A visa obtained before the trip: `getVisa` has no annotation, so only
+/// `end(getVisa) < start` places it, before the action.
+const BEFORE: &str = "
+type Country;
+variable Country in;
+predicate visa(Country c);
+action ask(Country c) { duration := 5; motivated; [end] visa(c) := true; };
+action travel(Country a, Country b) {
+  duration := 10;
+  [all] in == a :-> b;
+  [start] visa(b) == true;
+  getVisa : ask(b);
+  end(getVisa) < start;
+};
+instance Country fr, us;
+[start] { in := fr; visa(fr) := true; visa(us) := false; };
+[end] in == us;
+";
+
+#[test]
+fn an_unannotated_subtask_may_lie_before_its_action() {
+    let m = model(BEFORE);
+    let plan = solve(&m, &config());
+    let ask = plan.actions.iter().find(|a| a.name == "ask").unwrap();
+    let travel = plan.actions.iter().find(|a| a.name == "travel").unwrap();
+    assert!(ask.end < travel.start, "{plan:#?}");
+}
+
+/// Required concurrency: the bomb is accessible only while it is lifted,
+/// the lift needs the defusing to have begun one unit after its start and
+/// to be over one unit before its end. A non-temporal relaxation finds
+/// `defused` unreachable (lift needs defusing, which needs the lift).
+const DEFUSE: &str = "
+type Agent;
+predicate accessible();
+predicate defusing();
+predicate defused();
+action lift(Agent a) {
+  duration := 20;
+  [start, start+1] accessible == false :-> true;
+  [start+1] defusing == true;
+  [end-1, end] accessible == true :-> false;
+  [end-1] defused == true;
+};
+action defuse(Agent a) {
+  duration := 10;
+  [start] defusing := true;
+  [all] accessible == true;
+  [end] defused := true;
+  [end] defusing := false;
+};
+instance Agent a1, a2;
+[start] { accessible := false; defusing := false; defused := false; };
+[40] defused == true;
+";
+
+#[test]
+fn required_concurrency_is_planned() {
+    let m = model(DEFUSE);
+    let plan = solve(&m, &config());
+    let lift = plan.actions.iter().find(|a| a.name == "lift").unwrap();
+    let defuse = plan.actions.iter().find(|a| a.name == "defuse").unwrap();
+    assert!(
+        lift.start < defuse.start && defuse.end < lift.end,
+        "{plan:#?}"
+    );
+}
