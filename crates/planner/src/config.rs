@@ -27,6 +27,11 @@ pub enum Ranking {
     HAdd,
     /// `h` = the number of open goals plus the unrefined tasks.
     OpenFlaws,
+    /// Both rankings, each with its own search, interleaved; the first
+    /// answer wins. They solve different problems of FAPE's corpus (h_add
+    /// the logistics and blocks problems, open flaws the rovers and library
+    /// ones: see `bench/README.md`).
+    Portfolio,
 }
 
 /// Which controllability the planner enforces on contingent durations.
@@ -68,7 +73,7 @@ impl Default for PlannerConfig {
     fn default() -> Self {
         PlannerConfig {
             strategy: Strategy::BestFirst,
-            ranking: Ranking::OpenFlaws,
+            ranking: Ranking::Portfolio,
             heuristic_weight: 3,
             timeout: None,
             max_nodes: None,

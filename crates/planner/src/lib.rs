@@ -41,7 +41,9 @@
 //!   entailed; "before" and "meets with the same value" merge into "no later
 //!   than" when the values are already equal. Separations are tried before
 //!   they are offered, so a threat with no consistent separation is a dead
-//!   end at once.
+//!   end at once. A pair found unable to conflict stays so below its node
+//!   (constraints only grow), so it is remembered on the trail and not
+//!   checked again (on the seed's DWR this halved the time per node).
 //! - **Flaw selection**: dead ends and single-resolver flaws first, then
 //!   threats, then fewest resolvers. An unsupported assertion whose state
 //!   variable an unrefined task may still change waits until that task is
@@ -54,11 +56,18 @@
 //!   200 000 ground actions, beyond which it is skipped); relaxed reachability
 //!   from φ0 gives h_add costs. It prunes the parameters of every primitive
 //!   instance to its reachable groundings (a table constraint) and prunes a
-//!   partial plan with an open goal no reachable fluent matches. Ranking by
-//!   h_add ([`Ranking::HAdd`]) measured worse than counting open goals and
-//!   tasks ([`Ranking::OpenFlaws`], the default) on the dock-worker-robots
-//!   problem (no plan in 8 000 nodes against a plan in 1 942), so both are
-//!   offered.
+//!   partial plan with an open goal no reachable fluent matches. The
+//!   relaxation is temporal (an effect needs only the conditions its action
+//!   places strictly before it), so required concurrency stays reachable.
+//! - **Ranking**: h_add of the open goals ([`Ranking::HAdd`]) and the count
+//!   of open goals and tasks ([`Ranking::OpenFlaws`]) solve different
+//!   problems of FAPE's corpus, so by default ([`Ranking::Portfolio`]) both
+//!   search side by side, interleaved, and the first answer wins.
+//! - **Motivated actions** may be inserted as supporters; each is then an
+//!   unmotivated action that an open task, or a new parent (a method or
+//!   action with a subtask of its task), takes. When φ0 has tasks these
+//!   insertions are ranked last (a penalty) and not counted in flaw
+//!   selection: such problems mean motivated actions to come from tasks.
 //! - **Controllability**: contingent links are requirements of the STN during
 //!   search; pseudo-controllability is checked after every resolver (no
 //!   contingent duration squeezed); in dynamic mode every candidate solution

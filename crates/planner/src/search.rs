@@ -10,7 +10,7 @@ use std::time::Instant;
 use chronicle::Model;
 
 use crate::config::{
-    Controllability, Outcome, PlanError, PlannerConfig, Progress, SearchStats, Strategy,
+    Controllability, Outcome, PlanError, PlannerConfig, Progress, Ranking, SearchStats, Strategy,
 };
 use crate::flaws::{Flaw, Resolver};
 use crate::state::PartialPlan;
@@ -118,88 +118,96 @@ fn select(plan: &mut PartialPlan<'_>, flaws: &[Flaw], hierarchical: bool) -> (Fl
     (f, rs)
 }
 
-/// Plans for `model`: refines φ0 until no flaw is left (TemPlan), under the
-/// limits of `config`, calling `progress` every `config.progress_every`
-/// expanded nodes. `Err` only for models the planner cannot handle.
-pub fn plan(
-    model: &Model,
-    config: &PlannerConfig,
-    progress: &mut dyn FnMut(&Progress),
-) -> Result<Outcome, PlanError> {
-    let started = Instant::now();
-    let mut stats = SearchStats::default();
-    let finish = |mut stats: SearchStats| {
-        stats.elapsed_seconds = started.elapsed().as_secs_f64();
-        stats
-    };
-    let Some(mut plan) = PartialPlan::new(model, config.controllability)? else {
-        return Ok(Outcome::Unsolvable {
-            stats: finish(stats),
-        });
-    };
-    plan.set_ranking(config.ranking);
-    let mut nodes = vec![Node {
-        parent: ROOT,
-        resolver: None,
-        depth: 0,
-        penalty: 0,
-    }];
-    let hierarchical = !model.problem().tasks.is_empty();
-    let mut open = match config.strategy {
-        Strategy::BestFirst => Open::Best(BinaryHeap::from([Reverse((0, Reverse(0), 0))])),
-        Strategy::DepthFirst => Open::Depth(vec![0]),
-    };
-    // `path[k]` is the node of decision level k + 1; node 0 (φ0) is level 0.
-    let mut path: Vec<u32> = Vec::new();
-    let weight = u64::from(config.heuristic_weight);
-    loop {
-        if config.timeout.is_some_and(|t| started.elapsed() >= t)
-            || config.max_nodes.is_some_and(|m| stats.nodes_expanded >= m)
-        {
-            return Ok(Outcome::LimitReached {
-                stats: finish(stats),
-            });
-        }
-        let Some(id) = open.pop() else {
-            return Ok(Outcome::Unsolvable {
-                stats: finish(stats),
-            });
+/// Expansions one search of a portfolio makes before the next one's turn.
+const SLICE: u64 = 64;
+
+/// What one expansion step of a [`Search`] found.
+enum Step {
+    /// The search goes on.
+    Open,
+    /// A solution (its candidate passed the controllability check).
+    Solved,
+    /// No open node is left: no plan exists.
+    Exhausted,
+}
+
+/// One best-first or depth-first search over the partial plans of φ0, under
+/// one ranking; it can be stopped after any expansion and resumed.
+struct Search<'m> {
+    plan: PartialPlan<'m>,
+    nodes: Vec<Node>,
+    open: Open,
+    /// `path[k]` is the node of decision level k + 1; node 0 (φ0) is level 0.
+    path: Vec<u32>,
+    weight: u64,
+    hierarchical: bool,
+    controllability: Controllability,
+}
+
+impl<'m> Search<'m> {
+    /// The search from φ0; `None` when φ0's constraints are inconsistent.
+    fn new(
+        model: &'m Model,
+        config: &PlannerConfig,
+        ranking: Ranking,
+    ) -> Result<Option<Search<'m>>, PlanError> {
+        let Some(mut plan) = PartialPlan::new(model, config.controllability)? else {
+            return Ok(None);
         };
+        plan.set_ranking(ranking);
+        Ok(Some(Search {
+            plan,
+            nodes: vec![Node {
+                parent: ROOT,
+                resolver: None,
+                depth: 0,
+                penalty: 0,
+            }],
+            open: match config.strategy {
+                Strategy::BestFirst => Open::Best(BinaryHeap::from([Reverse((0, Reverse(0), 0))])),
+                Strategy::DepthFirst => Open::Depth(vec![0]),
+            },
+            path: Vec::new(),
+            weight: u64::from(config.heuristic_weight),
+            hierarchical: !model.problem().tasks.is_empty(),
+            controllability: config.controllability,
+        }))
+    }
+
+    /// Expands the next open node; on [`Step::Solved`] the plan is the
+    /// solution's.
+    fn step(&mut self, stats: &mut SearchStats, last_flaws: &mut u64, depth: &mut u64) -> Step {
+        let Some(id) = self.open.pop() else {
+            return Step::Exhausted;
+        };
+        let plan = &mut self.plan;
         if !goto(
-            &mut plan,
-            &nodes,
-            &mut path,
+            plan,
+            &self.nodes,
+            &mut self.path,
             id,
             &mut stats.resolvers_replayed,
         ) {
-            continue;
+            return Step::Open;
         }
         stats.nodes_expanded += 1;
         let flaws = plan.flaws();
-        if config.progress_every > 0 && stats.nodes_expanded % config.progress_every == 0 {
-            progress(&Progress {
-                nodes_expanded: stats.nodes_expanded,
-                nodes_generated: stats.nodes_generated,
-                depth: u64::from(nodes[id as usize].depth),
-                open_flaws: flaws.len() as u64,
-                elapsed_seconds: started.elapsed().as_secs_f64(),
-            });
-        }
+        *last_flaws = flaws.len() as u64;
+        *depth = u64::from(self.nodes[id as usize].depth);
         if flaws.is_empty() {
-            if config.controllability == Controllability::Dynamic {
+            if self.controllability == Controllability::Dynamic {
                 let dc = plan
                     .network()
                     .is_ok_and(|net| stnu::rul(&net).is_controllable());
                 if !dc {
                     stats.rejected_not_dc += 1;
-                    continue;
+                    return Step::Open;
                 }
             }
-            let stats = finish(stats);
-            return Ok(Outcome::Solved(Box::new(plan.to_plan(stats))));
+            return Step::Solved;
         }
-        let (_, resolvers) = select(&mut plan, &flaws, hierarchical);
-        let depth = nodes[id as usize].depth + 1;
+        let (_, resolvers) = select(plan, &flaws, self.hierarchical);
+        let depth = self.nodes[id as usize].depth + 1;
         let mut children = Vec::new();
         for r in resolvers {
             if plan.apply(&r) {
@@ -212,23 +220,23 @@ pub fn plan(
                 };
                 stats.nodes_generated += 1;
                 stats.max_depth = stats.max_depth.max(u64::from(depth));
-                let child = nodes.len() as u32;
-                let penalty = nodes[id as usize].penalty
-                    + if hierarchical && plan.inserts_motivated(&r) {
+                let child = self.nodes.len() as u32;
+                let penalty = self.nodes[id as usize].penalty
+                    + if self.hierarchical && plan.inserts_motivated(&r) {
                         MOTIVATED_INSERTION_PENALTY
                     } else {
                         0
                     };
-                nodes.push(Node {
+                self.nodes.push(Node {
                     parent: id,
                     resolver: Some(r),
                     depth,
                     penalty,
                 });
-                children.push((g + weight * h + penalty, h, child));
+                children.push((g + self.weight * h + penalty, h, child));
             }
         }
-        match &mut open {
+        match &mut self.open {
             Open::Best(heap) => {
                 for (f, _, child) in children {
                     heap.push(Reverse((f, Reverse(depth), child)));
@@ -238,6 +246,82 @@ pub fn plan(
                 // Best (least h, then first listed) on top.
                 children.sort_by_key(|&(_, h, child)| (Reverse(h), Reverse(child)));
                 stack.extend(children.into_iter().map(|(_, _, c)| c));
+            }
+        }
+        Step::Open
+    }
+}
+
+/// Plans for `model`: refines φ0 until no flaw is left (TemPlan), under the
+/// limits of `config`, calling `progress` every `config.progress_every`
+/// expanded nodes. With [`Ranking::Portfolio`] the two rankings search side
+/// by side, [`SLICE`] expansions each in turn, and the first answer wins
+/// (either one exhausting its space proves that no plan exists). `Err` only
+/// for models the planner cannot handle.
+pub fn plan(
+    model: &Model,
+    config: &PlannerConfig,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Outcome, PlanError> {
+    let started = Instant::now();
+    let mut stats = SearchStats::default();
+    let finish = |mut stats: SearchStats| {
+        stats.elapsed_seconds = started.elapsed().as_secs_f64();
+        stats
+    };
+    let rankings: &[Ranking] = match config.ranking {
+        Ranking::Portfolio => &[Ranking::HAdd, Ranking::OpenFlaws],
+        Ranking::HAdd => &[Ranking::HAdd],
+        Ranking::OpenFlaws => &[Ranking::OpenFlaws],
+    };
+    let mut searches = Vec::new();
+    for &ranking in rankings {
+        match Search::new(model, config, ranking)? {
+            Some(search) => searches.push(search),
+            None => {
+                return Ok(Outcome::Unsolvable {
+                    stats: finish(stats),
+                });
+            }
+        }
+    }
+    let (mut open_flaws, mut depth) = (0, 0);
+    let mut turn = 0;
+    loop {
+        if config.timeout.is_some_and(|t| started.elapsed() >= t)
+            || config.max_nodes.is_some_and(|m| stats.nodes_expanded >= m)
+        {
+            return Ok(Outcome::LimitReached {
+                stats: finish(stats),
+            });
+        }
+        let count = searches.len();
+        let search = &mut searches[(turn / SLICE) as usize % count];
+        turn += 1;
+        let before = stats.nodes_expanded;
+        let step = search.step(&mut stats, &mut open_flaws, &mut depth);
+        if config.progress_every > 0
+            && stats.nodes_expanded > before
+            && stats.nodes_expanded % config.progress_every == 0
+        {
+            progress(&Progress {
+                nodes_expanded: stats.nodes_expanded,
+                nodes_generated: stats.nodes_generated,
+                depth,
+                open_flaws,
+                elapsed_seconds: started.elapsed().as_secs_f64(),
+            });
+        }
+        match step {
+            Step::Open => {}
+            Step::Exhausted => {
+                return Ok(Outcome::Unsolvable {
+                    stats: finish(stats),
+                });
+            }
+            Step::Solved => {
+                let stats = finish(stats);
+                return Ok(Outcome::Solved(Box::new(search.plan.to_plan(stats))));
             }
         }
     }

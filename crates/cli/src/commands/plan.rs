@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use anml_plan::checks::{Lowered, load_and_lower};
-use planner::{Controllability, Outcome, Plan, PlannerConfig, Progress, Strategy};
+use planner::{Controllability, Outcome, Plan, PlannerConfig, Progress, Ranking, Strategy};
 
 use crate::exit;
 
@@ -35,6 +35,9 @@ pub struct Args {
     /// Search strategy.
     #[arg(long, value_enum, default_value_t = StrategyArg::BestFirst)]
     strategy: StrategyArg,
+    /// How partial plans are ranked.
+    #[arg(long, value_enum, default_value_t = RankingArg::Portfolio)]
+    ranking: RankingArg,
     /// Exit non-zero (1) when the outcome differs from this expectation (for CI).
     #[arg(long, value_enum)]
     expect: Option<Expectation>,
@@ -69,6 +72,16 @@ enum StrategyArg {
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum RankingArg {
+    /// h_add cost of the open goals (relaxed temporal reachability), plus the open tasks.
+    HAdd,
+    /// Number of open goals and tasks.
+    OpenFlaws,
+    /// Both, in two interleaved searches; the first answer wins.
+    Portfolio,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum Expectation {
     /// A plan must be found.
     Solved,
@@ -99,6 +112,11 @@ pub fn run(args: Args) -> ExitCode {
             ControllabilityArg::None => Controllability::None,
             ControllabilityArg::Pseudo => Controllability::Pseudo,
             ControllabilityArg::Dynamic => Controllability::Dynamic,
+        },
+        ranking: match args.ranking {
+            RankingArg::HAdd => Ranking::HAdd,
+            RankingArg::OpenFlaws => Ranking::OpenFlaws,
+            RankingArg::Portfolio => Ranking::Portfolio,
         },
         timeout,
         max_nodes: args.max_nodes,

@@ -236,19 +236,26 @@ pub fn relation(m: &mut Model, name: &str, params: &[ValueType], rows: &[&[&str]
     c
 }
 
-/// Plans and returns the plan, checked by [`check::validate`] and by the
-/// independent validator (crate `validator`) on the plan's JSON, under the
-/// controllability the planner was asked for.
+/// Plans and returns the plan, checked by [`check_solution`].
 pub fn solve(model: &Model, config: &PlannerConfig) -> Plan {
     let outcome = planner::plan(model, config, &mut |_| {}).expect("a model the planner handles");
-    let json = serde_json::to_string(&outcome).expect("the outcome serializes");
     let Outcome::Solved(plan) = outcome else {
         panic!("expected a plan, got {outcome:?}");
     };
+    check_solution(model, &plan, config);
+    *plan
+}
+
+/// Checks a plan by [`check::validate`] and by the independent validator
+/// (crate `validator`) on the plan's JSON, under the controllability the
+/// planner was asked for.
+pub fn check_solution(model: &Model, plan: &Plan, config: &PlannerConfig) {
     let dynamic = config.controllability == planner::Controllability::Dynamic;
-    if let Err(e) = check::validate(model, &plan, dynamic) {
+    if let Err(e) = check::validate(model, plan, dynamic) {
         panic!("invalid plan: {e}\n{plan:#?}");
     }
+    let json = serde_json::to_string(&Outcome::Solved(Box::new(plan.clone())))
+        .expect("the outcome serializes");
     let input = validator::PlanInput::from_json(&json).expect("the validator reads the plan");
     let options = validator::Options {
         controllability: match config.controllability {
@@ -264,7 +271,6 @@ pub fn solve(model: &Model, config: &PlannerConfig) -> Plan {
         "the validator rejects the plan: {:#?}\n{json}",
         report.failures
     );
-    *plan
 }
 
 /// The names of the primitive actions of a plan, by dispatch start.
