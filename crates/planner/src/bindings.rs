@@ -169,6 +169,9 @@ pub(crate) struct Bindings {
     props: Vec<Prop>,
     /// Rows of value indices; the first ones are the model's constants.
     tables: Vec<Vec<Vec<u32>>>,
+    /// Per table, per column, per value: the rows with that value there
+    /// (table propagation scans only the rows of its most selective column).
+    index: Vec<Vec<Vec<Vec<u32>>>>,
     trail: Vec<Undo>,
     levels: Vec<Level>,
     queue: Vec<u32>,
@@ -177,7 +180,28 @@ pub(crate) struct Bindings {
 
 impl Bindings {
     pub(crate) fn new(tables: Vec<Vec<Vec<u32>>>) -> Bindings {
+        let index = tables
+            .iter()
+            .map(|rows| {
+                let arity = rows.first().map_or(0, Vec::len);
+                (0..arity)
+                    .map(|j| {
+                        let top = rows
+                            .iter()
+                            .map(|r| r[j])
+                            .max()
+                            .map_or(0, |m| m as usize + 1);
+                        let mut by_value = vec![Vec::new(); top];
+                        for (k, r) in rows.iter().enumerate() {
+                            by_value[r[j] as usize].push(k as u32);
+                        }
+                        by_value
+                    })
+                    .collect()
+            })
+            .collect();
         Bindings {
+            index,
             parent: Vec::new(),
             size: Vec::new(),
             domain: Vec::new(),
@@ -415,7 +439,43 @@ impl Bindings {
                     })
                     .collect();
                 let mut any = false;
-                'rows: for row in &self.tables[table as usize] {
+                let rows = &self.tables[table as usize];
+                let index = &self.index[table as usize];
+                // The column whose values select the fewest rows.
+                let mut best: Option<(usize, usize)> = None;
+                for (j, a) in args.iter().enumerate() {
+                    let count = |x: u32| {
+                        index
+                            .get(j)
+                            .and_then(|column| column.get(x as usize))
+                            .map_or(0, Vec::len)
+                    };
+                    let n = match a {
+                        Arg::Val(x) => count(*x),
+                        Arg::Var(v) => self.domain(*v).iter().map(count).sum(),
+                    };
+                    if best.is_none_or(|(m, _)| n < m) {
+                        best = Some((n, j));
+                    }
+                }
+                let candidates: Box<dyn Iterator<Item = &Vec<u32>>> = match best {
+                    Some((n, j)) if n < rows.len() => {
+                        let values: Vec<u32> = match args[j] {
+                            Arg::Val(x) => vec![x],
+                            Arg::Var(v) => self.domain(v).iter().collect(),
+                        };
+                        Box::new(values.into_iter().flat_map(move |x| {
+                            index
+                                .get(j)
+                                .and_then(|column| column.get(x as usize))
+                                .into_iter()
+                                .flatten()
+                                .map(|&k| &rows[k as usize])
+                        }))
+                    }
+                    _ => Box::new(rows.iter()),
+                };
+                'rows: for row in candidates {
                     for (j, a) in args.iter().enumerate() {
                         if !self.contains(*a, row[j]) {
                             continue 'rows;
@@ -582,5 +642,78 @@ impl Values {
             }
         }
         Ok(d)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Brute force: the values of each variable that some row allows, the
+    /// row agreeing with every variable's domain and with the equalities
+    /// between positions that share a variable.
+    fn supported(rows: &[Vec<u32>], scope: &[u32], domains: &[Vec<u32>]) -> Option<Vec<Vec<u32>>> {
+        let mut out = vec![Vec::new(); domains.len()];
+        let mut any = false;
+        for row in rows {
+            let fits = scope
+                .iter()
+                .zip(row)
+                .all(|(&v, x)| domains[v as usize].contains(x))
+                && scope.iter().enumerate().all(|(i, &v)| {
+                    scope[..i]
+                        .iter()
+                        .zip(row)
+                        .all(|(&w, &y)| w != v || y == row[i])
+                });
+            if fits {
+                any = true;
+                for (&v, &x) in scope.iter().zip(row) {
+                    out[v as usize].push(x);
+                }
+            }
+        }
+        for (v, values) in out.iter_mut().enumerate() {
+            if !scope.contains(&(v as u32)) {
+                *values = domains[v].clone();
+            }
+            values.sort_unstable();
+            values.dedup();
+        }
+        any.then_some(out)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+        /// One table constraint propagated (with its column index) leaves
+        /// exactly the supported values, or wipes out when no row fits.
+        #[test]
+        fn table_propagation_is_generalised_arc_consistency(
+            rows in prop::collection::vec(prop::collection::vec(0u32..6, 3), 0..40),
+            scope in prop::collection::vec(0u32..3, 3),
+            domains in prop::collection::vec(prop::collection::btree_set(0u32..6, 1..6), 3),
+        ) {
+            let domains: Vec<Vec<u32>> = domains.into_iter().map(|d| d.into_iter().collect()).collect();
+            let mut b = Bindings::new(vec![rows.clone()]);
+            for d in &domains {
+                let mut dom = Domain::empty(6);
+                d.iter().for_each(|&x| dom.insert(x));
+                b.add_var(dom);
+            }
+            b.post_table(0, scope.iter().map(|&v| Arg::Var(v)).collect());
+            let result = b.propagate();
+            match supported(&rows, &scope, &domains) {
+                None => prop_assert!(result.is_err()),
+                Some(expected) => {
+                    // One revise reaches the fixpoint for a single table.
+                    prop_assert!(result.is_ok());
+                    for (v, values) in expected.iter().enumerate() {
+                        let got: Vec<u32> = b.domain(v as u32).iter().collect();
+                        prop_assert_eq!(&got, values, "variable {}", v);
+                    }
+                }
+            }
+        }
     }
 }
