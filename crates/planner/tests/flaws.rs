@@ -202,6 +202,25 @@ fn an_unrefined_task_is_refined_by_each_method_of_it() {
     );
 }
 
+/// The resolvers of the unmotivated instance are all insertions of a parent
+/// (a method with a subtask of its task), and there is one at least.
+fn assert_only_parent_insertions(pp: &mut PartialPlan<'_>, instance: usize) {
+    let parents = pp.resolvers(&Flaw::UnmotivatedAction(instance));
+    assert!(!parents.is_empty());
+    for r in &parents {
+        let Resolver::InsertParent {
+            template,
+            instance: i,
+            ..
+        } = r
+        else {
+            panic!("{r:?} is not a parent insertion");
+        };
+        assert_eq!(*i, instance);
+        assert!(matches!(template, Template::Method(_)));
+    }
+}
+
 #[test]
 fn a_motivated_action_given_in_the_problem_must_refine_a_task() {
     let mut m = domains::signal();
@@ -224,20 +243,8 @@ fn a_motivated_action_given_in_the_problem_must_refine_a_task() {
         .unwrap();
     // While the deliver task is open, the flaw waits.
     assert_eq!(pp.flaws(), vec![Flaw::UnrefinedTask(0)]);
-    // No `drive` task is open yet: its resolvers insert a parent, a method
-    // with a `drive` subtask.
-    let parents = pp.resolvers(&Flaw::UnmotivatedAction(0));
-    assert!(!parents.is_empty());
-    for r in &parents {
-        let Resolver::InsertParent {
-            template, instance, ..
-        } = r
-        else {
-            panic!("{r:?} is not a parent insertion");
-        };
-        assert_eq!(*instance, 0);
-        assert!(matches!(template, planner::Template::Method(_)));
-    }
+    // No `drive` task is open yet: its resolvers insert a parent.
+    assert_only_parent_insertions(&mut pp, 0);
     let refine = pp.resolvers(&Flaw::UnrefinedTask(0))[1].clone();
     assert!(pp.apply(&refine));
     // The drive task may be refined by a new drive or by the given one.
@@ -256,25 +263,12 @@ fn a_motivated_action_given_in_the_problem_must_refine_a_task() {
     assert!(pp.apply(&signal));
     assert!(!pp.flaws().contains(&Flaw::UnmotivatedAction(0)));
     // Had the drive task been refined by a new drive, the given one is left
-    // unmotivated with no task to refine: a dead end.
+    // unmotivated with no open task to refine: only a new parent can take it.
     assert!(pp.undo() && pp.undo());
     assert!(pp.apply(&rs[0]));
     assert!(pp.apply(&signal));
     assert!(pp.flaws().contains(&Flaw::UnmotivatedAction(0)));
-    // No `drive` task is open yet: its resolvers insert a parent, a method
-    // with a `drive` subtask.
-    let parents = pp.resolvers(&Flaw::UnmotivatedAction(0));
-    assert!(!parents.is_empty());
-    for r in &parents {
-        let Resolver::InsertParent {
-            template, instance, ..
-        } = r
-        else {
-            panic!("{r:?} is not a parent insertion");
-        };
-        assert_eq!(*instance, 0);
-        assert!(matches!(template, planner::Template::Method(_)));
-    }
+    assert_only_parent_insertions(&mut pp, 0);
     // And the planner finds the whole plan with it.
     let config = PlannerConfig {
         controllability: Controllability::None,
