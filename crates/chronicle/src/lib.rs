@@ -41,6 +41,7 @@ mod conflict;
 mod constraint;
 mod domain;
 mod ground;
+mod hash;
 mod id;
 mod listing;
 pub mod lower;

@@ -3,13 +3,13 @@
 //! chronicle φ0 (the seed's "Example" slides: domain objects, state variables,
 //! rigid relations, primitives, tasks, methods, initial chronicle).
 
-use std::collections::HashMap;
 use std::fmt;
 
 use serde::Serialize;
 
 use crate::annotation::{AnnotatedChronicle, ExecutionAnnotation};
 use crate::chronicle::{Chronicle, TimepointKind};
+use crate::hash::FastMap;
 use crate::id::{ActionId, ConstantId, MethodId, ObjectId, StateVarId, TaskId, TypeId};
 use crate::template::{ActionTemplate, Duration, Method, Task};
 use crate::term::Value;
@@ -204,6 +204,22 @@ pub enum Namespace {
     Action,
 }
 
+impl Namespace {
+    /// How many namespaces there are.
+    const COUNT: usize = 5;
+
+    /// A distinct index below [`Namespace::COUNT`].
+    fn index(self) -> usize {
+        match self {
+            Namespace::Type => 0,
+            Namespace::Object => 1,
+            Namespace::Function => 2,
+            Namespace::Task => 3,
+            Namespace::Action => 4,
+        }
+    }
+}
+
 impl fmt::Display for Namespace {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
@@ -302,12 +318,14 @@ pub struct Model {
     /// Annotations for the executive, by chronicle (absent from JSON when none).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     execution_annotations: Vec<(AnnotatedChronicle, ExecutionAnnotation)>,
+    /// The index of each name, one table per [`Namespace`] (by
+    /// [`Namespace::index`]).
     #[serde(skip)]
-    names: HashMap<(Namespace, String), usize>,
+    names: [FastMap<String, usize>; Namespace::COUNT],
     #[serde(skip)]
-    functions: HashMap<String, Symbol>,
+    functions: FastMap<String, Symbol>,
     #[serde(skip)]
-    unions: HashMap<Vec<TypeId>, TypeId>,
+    unions: FastMap<Vec<TypeId>, TypeId>,
 }
 
 impl Default for Model {
@@ -329,26 +347,26 @@ impl Model {
             methods: Vec::new(),
             problem: Chronicle::new(),
             execution_annotations: Vec::new(),
-            names: HashMap::new(),
-            functions: HashMap::new(),
-            unions: HashMap::new(),
+            names: Default::default(),
+            functions: FastMap::default(),
+            unions: FastMap::default(),
         }
     }
 
     fn claim(&mut self, namespace: Namespace, name: &str, index: usize) -> Result<(), ModelError> {
-        let key = (namespace, name.to_string());
-        if self.names.contains_key(&key) {
+        let names = &mut self.names[namespace.index()];
+        if names.contains_key(name) {
             return Err(ModelError::Redeclared {
                 namespace,
                 name: name.to_string(),
             });
         }
-        self.names.insert(key, index);
+        names.insert(name.to_string(), index);
         Ok(())
     }
 
     fn lookup(&self, namespace: Namespace, name: &str) -> Option<usize> {
-        self.names.get(&(namespace, name.to_string())).copied()
+        self.names[namespace.index()].get(name).copied()
     }
 
     // ----- types -----
@@ -714,6 +732,11 @@ impl Model {
             });
         }
         let rows = &mut self.constants[constant.index()].rows;
+        // Definitions usually come in order: a row past the last one is appended.
+        if rows.last().is_none_or(|last| last.args < args) {
+            rows.push(TableRow { args, value });
+            return Ok(None);
+        }
         match rows.binary_search_by(|row| row.args.cmp(&args)) {
             Ok(i) => Ok(Some(std::mem::replace(&mut rows[i].value, value))),
             Err(i) => {

@@ -1,8 +1,6 @@
 //! Declarations: types, fields and functions, instances, tasks, constant
 //! definitions, closed-world completion of rigid relations.
 
-use std::collections::{HashMap, HashSet};
-
 use anml_parser::ast::{
     self, AssertionKind, ExprKind, FunctionKind, Item, SpanMut, StatementKind, TypeRefKind,
 };
@@ -10,6 +8,7 @@ use anml_parser::{Diagnostic, Span};
 
 use super::Lowerer;
 use crate::assertion::{StateVarTerm, TemporalAssertion, Time};
+use crate::hash::{FastMap, FastSet};
 use crate::id::{ConstantId, TypeId};
 use crate::model::{ModelError, Parameter, Symbol, ValueType};
 use crate::term::{Term, Value};
@@ -211,7 +210,7 @@ impl<'a> Lowerer<'a> {
     /// function declaration (the names are never used).
     fn params(&mut self, params: &[ast::Param], of_action: bool) -> Option<Vec<Parameter>> {
         let mut out = Vec::new();
-        let mut seen: HashMap<&str, Span> = HashMap::new();
+        let mut seen: FastMap<&str, Span> = FastMap::default();
         let mut ok = true;
         for p in params {
             if let Some(&first) = seen.get(p.name.name.as_str()) {
@@ -432,8 +431,9 @@ impl<'a> Lowerer<'a> {
                 continue;
             };
             match self.model.add_task(&a.name.name, params) {
-                Ok(_) => {
+                Ok(task) => {
                     self.action_decls.insert(a.name.name.clone(), a);
+                    self.declared_actions.push((a, task));
                 }
                 Err(e) => self.error(a.name.span, e.to_string(), ""),
             }
@@ -486,7 +486,7 @@ impl<'a> Lowerer<'a> {
                 Symbol::StateVariable(s) => {
                     let problem = self.model.problem();
                     let t = Time::at(problem.start);
-                    let assigned: HashSet<Vec<Term>> = problem
+                    let assigned: FastSet<Vec<Term>> = problem
                         .supported
                         .iter()
                         .filter(|a| a.state_variable.state_variable == s && a.end == t)

@@ -48,15 +48,14 @@ mod declare;
 mod resolve;
 mod statements;
 
-use std::collections::{HashMap, HashSet};
-
 use anml_parser::ast::{self, Document};
 use anml_parser::{Diagnostic, FileId, Sources, Span};
 
 use crate::annotation::ExecutionAnnotation;
 use crate::assertion::Time;
 use crate::chronicle::Chronicle;
-use crate::id::{ConstantId, ObjectId, TimepointId, VarId};
+use crate::hash::{FastMap, FastSet};
+use crate::id::{ConstantId, ObjectId, TaskId, TimepointId, VarId};
 use crate::model::{Model, Symbol};
 use crate::term::Term;
 
@@ -97,6 +96,11 @@ fn cartesian(
         }
         Some(values)
     })
+}
+
+/// A total order of spans (file, then position), for sorted span lists.
+fn span_order(s: &Span) -> (FileId, u32, u32) {
+    (s.file, s.start, s.end)
 }
 
 /// Largest integer range enumerated (by `forall`, closed-world tables).
@@ -199,14 +203,14 @@ struct Body {
     kind: BodyKind,
     chronicle: Chronicle,
     /// Parameters and local `constant`s.
-    vars: HashMap<String, VarId>,
+    vars: FastMap<String, VarId>,
     /// Names bound by a `forall` expansion.
-    bindings: HashMap<String, Term>,
+    bindings: FastMap<String, Term>,
     /// Named timepoints (`[t]`, `t :in start + [1, 2]`).
-    timepoints: HashMap<String, TimepointId>,
+    timepoints: FastMap<String, TimepointId>,
     /// Labelled subtasks: `start(label)`, `end(label)`, and whether a
     /// subtask with that label was lowered already (a label names one task).
-    labels: HashMap<String, (TimepointId, TimepointId, Span)>,
+    labels: FastMap<String, (TimepointId, TimepointId, Span)>,
     /// The interval over which a fluent read inside a term is evaluated (the
     /// condition being lowered); `None` where no fluent may be read.
     reading: Option<(Time, Time)>,
@@ -214,7 +218,7 @@ struct Body {
     annotations: Vec<ExecutionAnnotation>,
     /// The variable holding each constant application `c(args)` met so far
     /// (one variable per application, however often it is written).
-    constant_values: HashMap<(ConstantId, Vec<Term>), VarId>,
+    constant_values: FastMap<(ConstantId, Vec<Term>), VarId>,
 }
 
 impl Body {
@@ -222,13 +226,13 @@ impl Body {
         Body {
             kind,
             chronicle: Chronicle::new(),
-            vars: HashMap::new(),
-            bindings: HashMap::new(),
-            timepoints: HashMap::new(),
-            labels: HashMap::new(),
+            vars: FastMap::default(),
+            bindings: FastMap::default(),
+            timepoints: FastMap::default(),
+            labels: FastMap::default(),
             reading: None,
             annotations: Vec::new(),
-            constant_values: HashMap::new(),
+            constant_values: FastMap::default(),
         }
     }
 }
@@ -241,36 +245,39 @@ struct Lowerer<'a> {
     /// A construct the model cannot hold was met: no model.
     unsupported: bool,
     /// Declaration of each type by name (first one).
-    type_decls: HashMap<String, &'a ast::TypeDecl>,
+    type_decls: FastMap<String, &'a ast::TypeDecl>,
     /// Span of each declared object's name, by name.
     /// Each declared object by name, with the span of its name.
-    objects: HashMap<String, (ObjectId, Span)>,
+    objects: FastMap<String, (ObjectId, Span)>,
     /// Declaration of each function symbol.
-    symbol_decls: HashMap<Symbol, &'a ast::FunctionDecl>,
+    symbol_decls: FastMap<Symbol, &'a ast::FunctionDecl>,
     /// Declaration of each action by name.
-    action_decls: HashMap<String, &'a ast::ActionDecl>,
+    action_decls: FastMap<String, &'a ast::ActionDecl>,
+    /// The actions whose task is declared, in source order, with the task:
+    /// the ones pass 3 lowers.
+    declared_actions: Vec<(&'a ast::ActionDecl, TaskId)>,
     /// Top-level 0-ary constants the problem never defines: free variables
     /// of φ0, with their declarations.
-    problem_variables: HashMap<String, &'a ast::FunctionDecl>,
+    problem_variables: FastMap<String, &'a ast::FunctionDecl>,
     /// Top-level statements read as constant definitions (by span), which
-    /// φ0 skips.
-    definitions: HashSet<Span>,
+    /// φ0 skips; sorted by [`span_order`] once the definitions are read.
+    definitions: Vec<Span>,
     /// Boolean constants read with a value other than `true` somewhere: their
     /// tables are completed with `false` (closed world).
-    negated_relations: HashSet<ConstantId>,
+    negated_relations: FastSet<ConstantId>,
     /// The declared range of integer constants: the model's constant is an
     /// unbounded integer (FAPE accepts definitions outside the range, with a
     /// warning here), its variables get the bounds of the table.
-    constant_ranges: HashMap<ConstantId, (Option<i64>, Option<i64>)>,
+    constant_ranges: FastMap<ConstantId, (Option<i64>, Option<i64>)>,
     /// Relations `in(x, v1, ..., vn)` built for `x in {..}` with variables,
     /// by parameter types.
-    membership_relations: HashMap<String, ConstantId>,
+    membership_relations: FastMap<String, ConstantId>,
     /// UP's default values (`fluent boolean free(Loc l) := true;`): a
     /// constant's rows where the problem defines none, a fluent's initial
     /// value where φ0 assigns none at the start.
     defaults: Vec<(Symbol, &'a ast::Expr)>,
     /// Derived integer constants (`length(s) / 30`), by (constant, operator, operand).
-    derived: HashMap<(ConstantId, char, i64), ConstantId>,
+    derived: FastMap<(ConstantId, char, i64), ConstantId>,
 }
 
 impl<'a> Lowerer<'a> {
@@ -280,17 +287,18 @@ impl<'a> Lowerer<'a> {
             model: Model::new(),
             diagnostics: Vec::new(),
             unsupported: false,
-            type_decls: HashMap::new(),
-            objects: HashMap::new(),
-            symbol_decls: HashMap::new(),
-            action_decls: HashMap::new(),
-            problem_variables: HashMap::new(),
-            definitions: HashSet::new(),
-            negated_relations: HashSet::new(),
-            derived: HashMap::new(),
+            type_decls: FastMap::default(),
+            objects: FastMap::default(),
+            symbol_decls: FastMap::default(),
+            action_decls: FastMap::default(),
+            declared_actions: Vec::new(),
+            problem_variables: FastMap::default(),
+            definitions: Vec::new(),
+            negated_relations: FastSet::default(),
+            derived: FastMap::default(),
             defaults: Vec::new(),
-            constant_ranges: HashMap::new(),
-            membership_relations: HashMap::new(),
+            constant_ranges: FastMap::default(),
+            membership_relations: FastMap::default(),
         }
     }
 

@@ -358,7 +358,8 @@ impl<'a> Lowerer<'a> {
 
     fn resolve_ref(&mut self, body: &mut Body, r: &Ref, span: Span) -> Option<Resolved> {
         let name = &r.name.name;
-        let (symbol, mut args) = match &r.receiver {
+        // The symbol, and the owner of a field read `owner.field(args)`.
+        let (symbol, owner) = match &r.receiver {
             Some(rec) => {
                 // `Type.field(self, args)`
                 if let ExprKind::Ref(Ref {
@@ -373,7 +374,7 @@ impl<'a> Lowerer<'a> {
                         self.no_field(r, &type_name.name, ty);
                         return None;
                     };
-                    (symbol, Vec::new())
+                    (symbol, None)
                 } else {
                     let owner = self.term(body, rec)?;
                     let owner_type = self.term_type(body, owner);
@@ -394,7 +395,7 @@ impl<'a> Lowerer<'a> {
                         self.no_field(r, &tn, ty);
                         return None;
                     };
-                    (symbol, vec![(owner, rec.span)])
+                    (symbol, Some((owner, rec.span)))
                 }
             }
             None if r.args.is_none() => {
@@ -420,7 +421,7 @@ impl<'a> Lowerer<'a> {
                     return None;
                 }
                 match self.model.function_by_name(name) {
-                    Some(s) => (s, Vec::new()),
+                    Some(s) => (s, None),
                     None => {
                         self.undeclared_name(body, r);
                         return None;
@@ -428,17 +429,25 @@ impl<'a> Lowerer<'a> {
                 }
             }
             None => match self.model.function_by_name(name) {
-                Some(s) => (s, Vec::new()),
+                Some(s) => (s, None),
                 None => {
                     self.undeclared_name(body, r);
                     return None;
                 }
             },
         };
-        for a in r.args.iter().flatten() {
-            let t = self.term(body, a)?;
-            args.push((t, a.span));
+        let written = r.args.as_deref().unwrap_or(&[]);
+        let mut args = Vec::with_capacity(usize::from(owner.is_some()) + written.len());
+        args.extend(owner.map(|(t, _)| t));
+        for a in written {
+            args.push(self.term(body, a)?);
         }
+        // Where the argument at position `i` is written.
+        let arg_span = |i: usize| match owner {
+            Some((_, s)) if i == 0 => s,
+            Some(_) => written[i - 1].span,
+            None => written[i].span,
+        };
         let arity = match symbol {
             Symbol::StateVariable(s) => self.model.state_variable(s).parameters.len(),
             Symbol::Constant(c) => self.model.constant(c).parameters.len(),
@@ -447,7 +456,7 @@ impl<'a> Lowerer<'a> {
             Symbol::StateVariable(s) => this.model.state_variable(s).name.clone(),
             Symbol::Constant(c) => this.model.constant(c).name.clone(),
         };
-        let decl_span = self.symbol_decls.get(&symbol).map(|d| d.name.span);
+        let decl_span = |this: &Self| this.symbol_decls.get(&symbol).map(|d| d.name.span);
         if args.len() != arity {
             let owned = usize::from(r.receiver.is_some());
             let expected = arity.saturating_sub(owned);
@@ -460,14 +469,14 @@ impl<'a> Lowerer<'a> {
             ))
             .with_code("arity")
             .with_primary(span, format!("expected {expected}"));
-            if let Some(s) = decl_span {
+            if let Some(s) = decl_span(self) {
                 d = d.with_secondary(s, "declared here");
             }
             self.push(d);
             return None;
         }
         let mut ok = true;
-        for (i, (t, s)) in args.iter().enumerate() {
+        for (i, &t) in args.iter().enumerate() {
             let expected = match symbol {
                 Symbol::StateVariable(sv) => self.model.state_variable(sv).parameters[i]
                     .value_type
@@ -479,7 +488,7 @@ impl<'a> Lowerer<'a> {
                     Symbol::StateVariable(sv) => &this.model.state_variable(sv).parameters[i],
                     Symbol::Constant(c) => &this.model.constant(c).parameters[i],
                 };
-                decl_span.map(|d| {
+                decl_span(this).map(|d| {
                     (
                         d,
                         format!(
@@ -491,15 +500,14 @@ impl<'a> Lowerer<'a> {
                     )
                 })
             };
-            ok &= self.check_fits(body, *t, &expected, *s, declared);
+            ok &= self.check_fits(body, t, &expected, arg_span(i), declared);
         }
         if !ok {
             return None;
         }
-        let terms: Vec<Term> = args.into_iter().map(|(t, _)| t).collect();
         Some(match symbol {
-            Symbol::StateVariable(s) => Resolved::Fluent(StateVarTerm::new(s, terms)),
-            Symbol::Constant(c) => Resolved::Constant(c, terms),
+            Symbol::StateVariable(s) => Resolved::Fluent(StateVarTerm::new(s, args)),
+            Symbol::Constant(c) => Resolved::Constant(c, args),
         })
     }
 

@@ -1,8 +1,6 @@
 //! Bodies: actions, methods and the problem; statements into assertions,
 //! subtasks and constraints, with FAPE's semantics (see the module above).
 
-use std::collections::HashMap;
-
 use anml_parser::ast::{
     self, ActionItem, AssertionKind, BinaryOp, DurationKind, Expr, ExprKind, Item, MethodItem,
     Statement, StatementKind, TaskGroup, TemporalAnnotationKind, TemporalOp, Timing, UnaryOp,
@@ -15,7 +13,8 @@ use crate::annotation::{AnnotatedChronicle, ExecutionAnnotation};
 use crate::assertion::{StateVarTerm, TemporalAssertion, Time};
 use crate::chronicle::{QualifiedTask, TimepointKind};
 use crate::constraint::{Constraint, ContingentLink, Delay, TemporalConstraint};
-use crate::id::{ConstantId, TimepointId, VarId};
+use crate::hash::FastMap;
+use crate::id::{ConstantId, TaskId, TimepointId, VarId};
 use crate::model::{Symbol, ValueType};
 use crate::template::{ActionTemplate, Duration, Method};
 use crate::term::{Term, Value, VariableKind};
@@ -112,9 +111,25 @@ impl<'a> Lowerer<'a> {
         for s in statements {
             self.define_in(&mut scratch, s, &mut rows);
         }
-        // Sorted, each row lands at the end of its table.
-        rows.sort_by(|a, b| (a.0, &a.1).cmp(&(b.0, &b.1)));
-        for (c, args, v, span, lhs) in rows {
+        self.definitions.sort_unstable_by_key(super::span_order);
+        self.definitions.dedup();
+        // By constant, then by arguments (stably: a repeated row after the
+        // first), so that each row lands at the end of its table. Problems
+        // usually define each table in order: only the others are sorted.
+        let mut tables: Vec<Vec<Definition<'a>>> = Vec::new();
+        for row in rows {
+            let c = row.0.index();
+            if c >= tables.len() {
+                tables.resize_with(c + 1, Vec::new);
+            }
+            tables[c].push(row);
+        }
+        for table in &mut tables {
+            if !table.is_sorted_by(|a, b| a.1 <= b.1) {
+                table.sort_by(|a, b| a.1.cmp(&b.1));
+            }
+        }
+        for (c, args, v, span, lhs) in tables.into_iter().flatten() {
             match self.model.define_constant(c, args, v) {
                 Ok(Some(old)) if old != v => self.error(
                     span,
@@ -172,7 +187,7 @@ impl<'a> Lowerer<'a> {
             self.unsupported = unsupported;
             return;
         };
-        self.definitions.insert(s.span);
+        self.definitions.push(s.span);
         let ground: Option<Vec<Value>> = args
             .iter()
             .map(|a| match a {
@@ -251,20 +266,8 @@ impl<'a> Lowerer<'a> {
     // ----- actions and methods -----
 
     pub(super) fn lower_actions(&mut self) {
-        let decls: Vec<&'a ast::ActionDecl> = self
-            .items()
-            .filter_map(|i| match i {
-                Item::Action(a) => Some(a),
-                _ => None,
-            })
-            .filter(|a| {
-                self.action_decls
-                    .get(&a.name.name)
-                    .is_some_and(|d| std::ptr::eq(*d, *a))
-            })
-            .collect();
-        for a in decls {
-            self.lower_action(a);
+        for (a, task) in std::mem::take(&mut self.declared_actions) {
+            self.lower_action(a, task);
         }
     }
 
@@ -272,7 +275,7 @@ impl<'a> Lowerer<'a> {
         &mut self,
         body: &mut Body,
         local: &ast::LocalDecl,
-        seen: &mut HashMap<String, Span>,
+        seen: &mut FastMap<String, Span>,
     ) {
         let Some(t) = self.value_type(&local.ty) else {
             return;
@@ -290,24 +293,14 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn lower_action(&mut self, a: &'a ast::ActionDecl) {
-        let Some(task) = self.model.task_by_name(&a.name.name) else {
-            return;
-        };
+    fn lower_action(&mut self, a: &'a ast::ActionDecl, task: TaskId) {
         if let Some(ann) = a.annotations.first() {
             self.unsupported(ann.span, "action annotations `::(...)`");
         }
         let mut body = Body::new(BodyKind::Action);
-        let mut seen: HashMap<String, Span> = HashMap::new();
+        let mut seen: FastMap<String, Span> = FastMap::default();
         let mut parameters = Vec::new();
-        for (p, decl) in self
-            .model
-            .task(task)
-            .parameters
-            .clone()
-            .iter()
-            .zip(&a.params)
-        {
+        for (p, decl) in self.model.task(task).parameters.iter().zip(&a.params) {
             let v =
                 body.chronicle
                     .add_variable(&p.name, p.value_type.clone(), VariableKind::Parameter);
@@ -353,11 +346,17 @@ impl<'a> Lowerer<'a> {
         for s in &statements {
             self.statement(&mut body, s, None);
         }
+        // The methods start from the action's body: copied only for them.
+        let chronicle = if decompositions.is_empty() {
+            std::mem::take(&mut body.chronicle)
+        } else {
+            body.chronicle.clone()
+        };
         let action = ActionTemplate {
             name: a.name.name.clone(),
             task,
             parameters: parameters.clone(),
-            chronicle: body.chronicle.clone(),
+            chronicle,
             duration,
             motivated,
         };
@@ -532,7 +531,12 @@ impl<'a> Lowerer<'a> {
     // ----- statements -----
 
     fn statement(&mut self, body: &mut Body, s: &Statement, inherited: Option<&Timing>) {
-        if body.kind == BodyKind::Problem && self.definitions.contains(&s.span) {
+        if body.kind == BodyKind::Problem
+            && self
+                .definitions
+                .binary_search_by_key(&super::span_order(&s.span), super::span_order)
+                .is_ok()
+        {
             return;
         }
         match &s.kind {
