@@ -1,10 +1,11 @@
-//! Any text: the parser neither panics nor overflows its stack, and what it
-//! reads without error prints back to text that reads the same (with and
-//! without comments), with `fmt` a fixpoint.
+//! Any text: the parser neither panics nor overflows its stack, its fast
+//! path reads exactly what pest alone reads (document, spans, diagnostics),
+//! and what it reads without error prints back to text that reads the same
+//! (with and without comments), with `fmt` a fixpoint.
 #![no_main]
 
 use anml_parser::ast::SpanMut;
-use anml_parser::{FileId, format, parse, print};
+use anml_parser::{FileId, ParseOptions, format, parse, parse_with, print};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -12,6 +13,15 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let parsed = parse(FileId(0), text);
+    let pest_only = parse_with(FileId(0), text, ParseOptions { fast_path: false });
+    assert!(
+        parsed.document == pest_only.document,
+        "the fast path reads another document"
+    );
+    assert!(
+        parsed.diagnostics == pest_only.diagnostics,
+        "the fast path gives other diagnostics"
+    );
     if parsed.has_errors() {
         return;
     }
