@@ -36,23 +36,17 @@ type GroundAction = (Vec<usize>, Vec<(usize, Vec<usize>)>, usize, Vec<u32>);
 /// For each effect of `ch` (position in `all_assertions()`), the conditions
 /// (positions in `assertions`) that necessarily start strictly before the
 /// effect's value appears, by the chronicle's constant temporal constraints
-/// (Floyd–Warshall on its few timepoints; variable delays are ignored, which
-/// only drops conditions and keeps the relaxation sound).
+/// (stnu's Floyd–Warshall on its few timepoints; variable delays are
+/// ignored, which only drops conditions and keeps the relaxation sound).
 fn conditions_before(ch: &Chronicle, duration: &Constraint) -> Vec<Vec<usize>> {
-    let n = ch.timepoints.len();
-    const INF: i64 = i64::MAX / 4;
-    // d[x][y]: the least known upper bound of y − x.
-    let mut d = vec![vec![INF; n]; n];
-    for (x, row) in d.iter_mut().enumerate() {
-        row[x] = 0;
-    }
+    let tp = |t: chronicle::TimepointId| stnu::Timepoint::new(t.index());
+    let mut graph = stnu::DistanceGraph::new(ch.timepoints.len());
     let mut post = |t: &TemporalConstraint| {
-        let (f, to) = (t.from.index(), t.to.index());
         if let Some(Delay::Const(m)) = t.max {
-            d[f][to] = d[f][to].min(m);
+            graph.add_edge(tp(t.from), tp(t.to), m);
         }
         if let Some(Delay::Const(m)) = t.min {
-            d[to][f] = d[to][f].min(-m);
+            graph.add_edge(tp(t.to), tp(t.from), -m);
         }
     };
     let temporal = |c: &Constraint| match c {
@@ -65,35 +59,30 @@ fn conditions_before(ch: &Chronicle, duration: &Constraint) -> Vec<Vec<usize>> {
         }),
         _ => None,
     };
-    for c in ch.constraints.iter().chain(std::iter::once(duration)) {
-        if let Some(t) = temporal(c) {
+    let implied = ch.all_assertions().map(|a| a.implied_constraint());
+    for c in ch
+        .constraints
+        .iter()
+        .cloned()
+        .chain([duration.clone()])
+        .chain(implied)
+    {
+        if let Some(t) = temporal(&c) {
             post(&t);
         }
     }
-    for a in ch.all_assertions() {
-        if let Some(t) = temporal(&a.implied_constraint()) {
-            post(&t);
-        }
-    }
-    for k in 0..n {
-        for i in 0..n {
-            if d[i][k] == INF {
-                continue;
-            }
-            for j in 0..n {
-                let via = d[i][k].saturating_add(d[k][j]);
-                if via < d[i][j] {
-                    d[i][j] = via;
-                }
-            }
-        }
-    }
+    // An inconsistent template is never applicable: no condition is needed
+    // for the relaxation (it stays an over-approximation).
+    let Ok(network) = graph.floyd_warshall() else {
+        return vec![Vec::new(); ch.all_assertions().count()];
+    };
     // `a < b` is entailed when the greatest `a − b` is at most −1 (integer
     // time). Not `≤`: a condition at the very instant an effect appears may
     // be achieved at that instant by an effect that needs this one.
     let before = |a: Time, b: Time| {
-        let bound = d[b.timepoint.index()][a.timepoint.index()];
-        bound < INF && bound + a.offset - b.offset < 0
+        network
+            .upper(tp(b.timepoint), tp(a.timepoint))
+            .is_some_and(|bound| bound + a.offset - b.offset < 0)
     };
     ch.all_assertions()
         .map(|e| {

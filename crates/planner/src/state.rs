@@ -4,7 +4,7 @@
 
 use chronicle::{
     ActionId, Chronicle, Constraint, Delay, MethodId, Model, QualifiedTask, Renaming, StateVarId,
-    TemporalAssertion, Term, Time, TimepointId, VarId,
+    TaskId, TemporalAssertion, Term, Time, TimepointId, VarId,
 };
 use serde::Serialize;
 use stnu::{Interval, Stn};
@@ -51,28 +51,35 @@ pub(crate) struct Prepared<'m> {
     reachable_table: Vec<Option<u32>>,
 }
 
+/// The templates that may refine `task` (its methods and its primitive
+/// actions), with their chronicles.
+fn refinements_of(model: &Model, task: TaskId) -> impl Iterator<Item = (Template, &Chronicle)> {
+    let methods = model
+        .methods_of(task)
+        .map(move |m| (Template::Method(m), &model.method(m).chronicle));
+    let actions = model
+        .actions_of(task)
+        .filter(move |&a| model.is_primitive(a))
+        .map(move |a| (Template::Action(a), &model.action(a).chronicle));
+    methods.chain(actions)
+}
+
+/// Every task of the model, by id.
+fn task_ids(model: &Model) -> impl Iterator<Item = TaskId> + '_ {
+    model.tasks().iter().map(|t| {
+        model
+            .task_by_name(&t.name)
+            .expect("the task is in the model")
+    })
+}
+
 /// Per task, the state variables changed by some chronicle its refinements
 /// may bring in (methods, primitive actions, their subtasks, recursively).
 fn task_changes(model: &Model) -> Vec<Vec<bool>> {
     let n = model.state_variables().len();
     let mut changes = vec![vec![false; n]; model.tasks().len()];
-    let refinements: Vec<Vec<&Chronicle>> = (0..model.tasks().len())
-        .map(|t| {
-            let task = model
-                .task_by_name(&model.tasks()[t].name)
-                .expect("the task is in the model");
-            let mut chs: Vec<&Chronicle> = model
-                .methods_of(task)
-                .map(|m| &model.method(m).chronicle)
-                .collect();
-            chs.extend(
-                model
-                    .actions_of(task)
-                    .filter(|&a| model.is_primitive(a))
-                    .map(|a| &model.action(a).chronicle),
-            );
-            chs
-        })
+    let refinements: Vec<Vec<&Chronicle>> = task_ids(model)
+        .map(|task| refinements_of(model, task).map(|(_, ch)| ch).collect())
         .collect();
     loop {
         let mut changed = false;
@@ -254,21 +261,8 @@ impl<'m> Prepared<'m> {
         }
         let task_changes = task_changes(model);
         let mut parents = vec![Vec::new(); model.tasks().len()];
-        for task in model.tasks() {
-            let task = model
-                .task_by_name(&task.name)
-                .expect("the task is in the model");
-            let templates = model.methods_of(task).map(Template::Method).chain(
-                model
-                    .actions_of(task)
-                    .filter(|&a| model.is_primitive(a))
-                    .map(Template::Action),
-            );
-            for t in templates {
-                let ch = match t {
-                    Template::Action(a) => &model.action(a).chronicle,
-                    Template::Method(m) => &model.method(m).chronicle,
-                };
+        for task in task_ids(model) {
+            for (t, ch) in refinements_of(model, task) {
                 for (k, sub) in ch.tasks.iter().enumerate() {
                     parents[sub.task.index()].push((t, k));
                 }
