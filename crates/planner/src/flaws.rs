@@ -2,7 +2,7 @@
 //! nonsupported assertions, conflicting assertions; plus FAPE's unmotivated
 //! actions and, at the end, unbound variables (forward checking).
 
-use chronicle::{Constraint, Delay, Term, Value};
+use chronicle::{Constraint, Delay, Term, Time, Value};
 use serde::Serialize;
 
 use crate::bindings::Arg;
@@ -108,19 +108,26 @@ impl PartialPlan<'_> {
             .into_iter()
             .map(|(i, j)| Flaw::ConflictingAssertions(i, j))
             .collect();
-        // An assertion whose state variable an unrefined task may still
-        // change waits: its supporter may come from that task's refinement.
-        let mut pending = vec![false; self.prep.model.state_variables().len()];
-        for t in self.tasks.iter().filter(|t| t.refined_by.is_none()) {
-            for (sv, &c) in self.prep.task_changes[t.task.task.index()]
-                .iter()
-                .enumerate()
-            {
-                pending[sv] |= c;
+        // An assertion waits while an unrefined task may still bring in a
+        // change of its state variable early enough to support it: its
+        // supporter may come from that task's refinement.
+        let open_tasks: Vec<(chronicle::TimepointId, usize)> = self
+            .tasks
+            .iter()
+            .filter(|t| t.refined_by.is_none())
+            .map(|t| (t.task.start, t.task.task.index()))
+            .collect();
+        for i in 0..self.assertions.len() {
+            let a = &self.assertions[i];
+            if !a.needs_support || a.link.is_some() {
+                continue;
             }
-        }
-        for (i, a) in self.assertions.iter().enumerate() {
-            if a.needs_support && a.link.is_none() && !pending[self.symbol(i).index()] {
+            let (sv, needed_at) = (self.symbol(i).index(), a.assertion.start);
+            let waits = open_tasks.iter().any(|&(start, task)| {
+                self.prep.task_change_delays[task][sv]
+                    .is_some_and(|delay| self.may_follow_by(start, needed_at, delay))
+            });
+            if !waits {
                 flaws.push(Flaw::UnsupportedAssertion(i));
             }
         }
@@ -155,6 +162,27 @@ impl PartialPlan<'_> {
             );
         }
         flaws
+    }
+
+    /// Whether `time` may come at least `delay` after timepoint `from` (the
+    /// earliest or latest schedule shows it, else a shortest path).
+    fn may_follow_by(&mut self, from: chronicle::TimepointId, time: Time, delay: i64) -> bool {
+        if delay <= crate::state::UNBOUNDED_DELAY {
+            return true;
+        }
+        let (f, t) = (
+            self.stn_of[from.index()],
+            self.stn_of[time.timepoint.index()],
+        );
+        let bound = delay - time.offset;
+        let gap = |x: Option<i64>, y: Option<i64>| x.zip(y).map(|(x, y)| y - x);
+        if gap(self.stn.earliest(f), self.stn.earliest(t)).is_some_and(|g| g >= bound)
+            || gap(self.stn.latest(f), self.stn.latest(t)).is_some_and(|g| g >= bound)
+        {
+            return true;
+        }
+        // `t − f ≥ bound` is possible unless `t − f ≤ bound − 1` is entailed.
+        !self.stn.within(f, t, bound - 1)
     }
 
     /// Whether assertions `i` and `j` are on the same ground state variable
@@ -521,6 +549,9 @@ impl PartialPlan<'_> {
             })
             .collect();
         for &(template, subtask) in &self.prep.parents[action.task.index()] {
+            if !self.may_get_motivated(template) {
+                continue;
+            }
             let sub = &self.prep.chronicle(template).tasks[subtask];
             let fits = sub.args.iter().zip(&action.parameters).all(|(a, p)| {
                 self.template_term_fits(template, *a, Term::Var(inst.renaming.var(*p)))
@@ -574,6 +605,9 @@ impl PartialPlan<'_> {
             });
         }
         for &(template, change) in &self.prep.producers[symbol.index()] {
+            if !self.may_get_motivated(template) {
+                continue;
+            }
             let ch = self.prep.chronicle(template);
             let Some(c) = ch.all_assertions().nth(change) else {
                 continue;
@@ -594,6 +628,21 @@ impl PartialPlan<'_> {
             }
         }
         out
+    }
+
+    /// Whether an instance of `template` inserted outside the task network
+    /// can still be part of a solution: its action is not `motivated`, or a
+    /// task of it may come from an action that is not, or from refining a
+    /// task that is open. Otherwise no chain of parents can ever motivate it.
+    fn may_get_motivated(&self, template: Template) -> bool {
+        let model = self.prep.model;
+        let action = model.action(self.prep.action_of(template));
+        let task = action.task.index();
+        !action.motivated
+            || self.prep.freely_motivated[task]
+            || self.tasks.iter().any(|t| {
+                t.refined_by.is_none() && self.prep.task_descendants[t.task.task.index()][task]
+            })
     }
 
     /// Whether `resolver` inserts a `motivated` action as a supporter.

@@ -33,12 +33,14 @@ type Fluent = (usize, Vec<u32>, u32);
 /// values of its parameters.
 type GroundAction = (Vec<usize>, Vec<(usize, Vec<usize>)>, usize, Vec<u32>);
 
-/// For each effect of `ch` (position in `all_assertions()`), the conditions
-/// (positions in `assertions`) that necessarily start strictly before the
-/// effect's value appears, by the chronicle's constant temporal constraints
-/// (stnu's Floyd–Warshall on its few timepoints; variable delays are
-/// ignored, which only drops conditions and keeps the relaxation sound).
-fn conditions_before(ch: &Chronicle, duration: &Constraint) -> Vec<Vec<usize>> {
+/// The minimal network of a template's constant temporal constraints (its
+/// own, its duration's and its assertions' intervals; variable delays are
+/// ignored, which only loosens it), by stnu's Floyd–Warshall on its few
+/// timepoints; `None` when they are inconsistent.
+pub(crate) fn template_network(
+    ch: &Chronicle,
+    duration: &Constraint,
+) -> Option<stnu::MinimalNetwork> {
     let tp = |t: chronicle::TimepointId| stnu::Timepoint::new(t.index());
     let mut graph = stnu::DistanceGraph::new(ch.timepoints.len());
     let mut post = |t: &TemporalConstraint| {
@@ -71,11 +73,21 @@ fn conditions_before(ch: &Chronicle, duration: &Constraint) -> Vec<Vec<usize>> {
             post(&t);
         }
     }
+    graph.floyd_warshall().ok()
+}
+
+/// For each effect of `ch` (position in `all_assertions()`), the conditions
+/// (positions in `assertions`) that necessarily start strictly before the
+/// effect's value appears, by the chronicle's constant temporal constraints
+/// (stnu's Floyd–Warshall on its few timepoints; variable delays are
+/// ignored, which only drops conditions and keeps the relaxation sound).
+fn conditions_before(ch: &Chronicle, duration: &Constraint) -> Vec<Vec<usize>> {
     // An inconsistent template is never applicable: no condition is needed
     // for the relaxation (it stays an over-approximation).
-    let Ok(network) = graph.floyd_warshall() else {
+    let Some(network) = template_network(ch, duration) else {
         return vec![Vec::new(); ch.all_assertions().count()];
     };
+    let tp = |t: chronicle::TimepointId| stnu::Timepoint::new(t.index());
     // `a < b` is entailed when the greatest `a − b` is at most −1 (integer
     // time). Not `≤`: a condition at the very instant an effect appears may
     // be achieved at that instant by an effect that needs this one.

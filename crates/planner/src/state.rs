@@ -46,8 +46,14 @@ pub(crate) struct Prepared<'m> {
     /// it, with the subtask's index in their chronicle (the parents a
     /// motivated action may get).
     pub(crate) parents: Vec<Vec<(Template, usize)>>,
-    /// Per task: the state variables its refinements (transitively) change.
-    pub(crate) task_changes: Vec<Vec<bool>>,
+    /// Per task and state variable: see [`task_change_delays`].
+    pub(crate) task_change_delays: Vec<Vec<Option<i64>>>,
+    /// Per task: the tasks its refinements may (transitively) bring in,
+    /// itself included.
+    pub(crate) task_descendants: Vec<Vec<bool>>,
+    /// Per task: whether an action that is not `motivated` may (transitively)
+    /// bring it in, so that an instance of it can always get a parent.
+    pub(crate) freely_motivated: Vec<bool>,
     /// The reachability analysis (`None`: grounding was capped).
     pub(crate) reach: Option<crate::heuristic::Reachability>,
     /// Per action template: the table of its reachable parameter groundings.
@@ -76,40 +82,115 @@ fn task_ids(model: &Model) -> impl Iterator<Item = TaskId> + '_ {
     })
 }
 
-/// Per task, the state variables changed by some chronicle its refinements
-/// may bring in (methods, primitive actions, their subtasks, recursively).
-fn task_changes(model: &Model) -> Vec<Vec<bool>> {
-    let n = model.state_variables().len();
-    let mut changes = vec![vec![false; n]; model.tasks().len()];
-    let refinements: Vec<Vec<&Chronicle>> = task_ids(model)
-        .map(|task| refinements_of(model, task).map(|(_, ch)| ch).collect())
-        .collect();
-    loop {
-        let mut changed = false;
-        for t in 0..changes.len() {
-            for ch in &refinements[t] {
-                for a in ch.all_assertions().filter(|a| a.is_change()) {
-                    let sv = a.state_variable.state_variable.index();
-                    if !changes[t][sv] {
-                        changes[t][sv] = true;
-                        changed = true;
+/// A delay too negative to matter: "no lower bound".
+pub(crate) const UNBOUNDED_DELAY: i64 = i64::MIN / 4;
+
+/// Per task and state variable: a lower bound on the delay from the task's
+/// start to the earliest instant at which a change on the state variable
+/// brought in by its refinements (methods, primitive actions, their
+/// subtasks, recursively) makes its new value available; `None` when no
+/// refinement changes it. The bounds come from each template's constant
+/// temporal constraints ([`crate::heuristic::template_network`]); a template
+/// whose constraints are inconsistent is never applicable and counts for
+/// nothing.
+fn task_change_delays(model: &Model) -> Vec<Vec<Option<i64>>> {
+    let nsv = model.state_variables().len();
+    let ntasks = model.tasks().len();
+    // Per task, per refinement: the least delay of each state variable's
+    // own changes, and the subtasks with the least delay to their start.
+    type Refinement = (Vec<Option<i64>>, Vec<(usize, i64)>);
+    let refinements: Vec<Vec<Refinement>> = task_ids(model)
+        .map(|task| {
+            refinements_of(model, task)
+                .filter_map(|(t, ch)| {
+                    let action = match t {
+                        Template::Action(a) => a,
+                        Template::Method(m) => model.method(m).action,
+                    };
+                    let duration = model.action(action).duration_constraint();
+                    let net = crate::heuristic::template_network(ch, &duration)?;
+                    let tp = |t: chronicle::TimepointId| stnu::Timepoint::new(t.index());
+                    // The least `x − start`: minus the greatest `start − x`.
+                    let least = |x: chronicle::TimepointId| {
+                        net.upper(tp(x), tp(ch.start))
+                            .map_or(UNBOUNDED_DELAY, |d| -d)
+                    };
+                    let mut own = vec![None; nsv];
+                    for a in ch.all_assertions().filter(|a| a.is_change()) {
+                        let sv = a.state_variable.state_variable.index();
+                        let d = least(a.end.timepoint).saturating_add(a.end.offset);
+                        own[sv] = Some(own[sv].map_or(d, |o: i64| o.min(d)));
                     }
-                }
-                for sub in &ch.tasks {
-                    let from = changes[sub.task.index()].clone();
-                    for (sv, c) in from.into_iter().enumerate() {
-                        if c && !changes[t][sv] {
-                            changes[t][sv] = true;
-                            changed = true;
+                    let subs = ch
+                        .tasks
+                        .iter()
+                        .map(|sub| (sub.task.index(), least(sub.start)))
+                        .collect();
+                    Some((own, subs))
+                })
+                .collect()
+        })
+        .collect();
+    let mut delays: Vec<Vec<Option<i64>>> = vec![vec![None; nsv]; ntasks];
+    // Bellman–Ford style: the bounds only decrease; a bound still
+    // decreasing after as many rounds as there are tasks comes from a cycle
+    // of decreasing delays and has no lower bound (each is set so once, so
+    // the rounds end).
+    for round in 0.. {
+        let mut changed = false;
+        for t in 0..ntasks {
+            for (own, subs) in &refinements[t] {
+                for sv in 0..nsv {
+                    let mut best = own[sv];
+                    for &(sub, lead) in subs {
+                        if let Some(d) = delays[sub][sv] {
+                            let d = lead.saturating_add(d).max(UNBOUNDED_DELAY);
+                            best = Some(best.map_or(d, |b| b.min(d)));
                         }
+                    }
+                    if let Some(b) = best
+                        && delays[t][sv].is_none_or(|d| b < d)
+                    {
+                        delays[t][sv] = Some(if round > ntasks { UNBOUNDED_DELAY } else { b });
+                        changed = true;
                     }
                 }
             }
         }
         if !changed {
-            return changes;
+            break;
         }
     }
+    delays
+}
+
+/// Per task: the tasks its refinements may bring in, transitively, itself
+/// included.
+fn task_descendants(model: &Model) -> Vec<Vec<bool>> {
+    let n = model.tasks().len();
+    let children: Vec<Vec<usize>> = task_ids(model)
+        .map(|task| {
+            refinements_of(model, task)
+                .flat_map(|(_, ch)| ch.tasks.iter().map(|t| t.task.index()))
+                .collect()
+        })
+        .collect();
+    (0..n)
+        .map(|root| {
+            let mut seen = vec![false; n];
+            let mut todo = vec![root];
+            seen[root] = true;
+            while let Some(t) = todo.pop() {
+                for &c in &children[t] {
+                    if !seen[c] {
+                        seen[c] = true;
+                        todo.push(c);
+                    }
+                }
+            }
+            seen
+        })
+        .collect()
 }
 
 fn chronicle_ints(ch: &Chronicle, ints: &mut Vec<i64>) {
@@ -262,12 +343,29 @@ impl<'m> Prepared<'m> {
                 }
             }
         }
-        let task_changes = task_changes(model);
+        let task_change_delays = task_change_delays(model);
         let mut parents = vec![Vec::new(); model.tasks().len()];
         for task in task_ids(model) {
             for (t, ch) in refinements_of(model, task) {
                 for (k, sub) in ch.tasks.iter().enumerate() {
                     parents[sub.task.index()].push((t, k));
+                }
+            }
+        }
+        let task_descendants = task_descendants(model);
+        let mut freely_motivated = vec![false; model.tasks().len()];
+        for task in task_ids(model) {
+            for (t, ch) in refinements_of(model, task) {
+                let action = match t {
+                    Template::Action(a) => a,
+                    Template::Method(m) => model.method(m).action,
+                };
+                if !model.action(action).motivated {
+                    for sub in &ch.tasks {
+                        for (d, &under) in task_descendants[sub.task.index()].iter().enumerate() {
+                            freely_motivated[d] |= under;
+                        }
+                    }
                 }
             }
         }
@@ -280,7 +378,9 @@ impl<'m> Prepared<'m> {
             problem_domains,
             producers,
             parents,
-            task_changes,
+            task_change_delays,
+            task_descendants,
+            freely_motivated,
             reach,
             reachable_table,
         })

@@ -1,7 +1,9 @@
 //! Small ANML models for resolvers and analyses that the Rust-built models
 //! do not exercise: a `motivated` primitive inserted as a supporter and given
-//! a new parent, a subtask placed outside its action's interval, and
-//! required concurrency (an effect that needs a condition coming after it).
+//! a new parent (or none possible), a subtask placed outside its action's
+//! interval, conditions that wait for open tasks only while those may
+//! support them in time, and required concurrency (an effect that needs a
+//! condition coming after it).
 
 mod common;
 
@@ -85,6 +87,126 @@ fn a_motivated_supporter_without_a_possible_parent_is_unsolvable() {
     let m = model(&text);
     let outcome = planner::plan(&m, &config(), &mut |_| {}).unwrap();
     assert!(matches!(outcome, Outcome::Unsolvable { .. }), "{outcome:?}");
+}
+
+#[test]
+fn a_motivated_supporter_no_task_can_bring_in_is_not_inserted() {
+    // `job` is motivated too and nothing has it as a subtask: neither a new
+    // `put` nor a new `job` could ever refine a task, so the goal has no
+    // resolver and φ0 alone proves it.
+    let text = MOTIVATED.replace("action job(Item i) {", "action job(Item i) {\n  motivated;");
+    let m = model(&text);
+    let mut pp = planner::PartialPlan::new(&m, planner::Controllability::None)
+        .unwrap()
+        .unwrap();
+    let goal = pp
+        .flaws()
+        .into_iter()
+        .find(|f| matches!(f, planner::Flaw::UnsupportedAssertion(_)))
+        .expect("the goal is open");
+    assert_eq!(pp.resolvers(&goal), vec![]);
+    let outcome = planner::plan(&m, &config(), &mut |_| {}).unwrap();
+    assert!(matches!(outcome, Outcome::Unsolvable { .. }), "{outcome:?}");
+}
+
+/// A robot walks down a corridor of rooms by a recursive method: one move,
+/// then the rest of the way. `[start] loc == here` names the room it leaves.
+const CORRIDOR: &str = "
+type Room;
+variable Room loc;
+constant boolean next(Room a, Room b);
+action move(Room a, Room b) {
+  motivated;
+  duration := 3;
+  next(a, b);
+  [all] loc == a :-> b;
+};
+action walk(Room target) {
+  motivated;
+  :decomposition { [all] loc == target; };
+  :decomposition {
+    constant Room here;
+    constant Room there;
+    here != target;
+    next(here, there);
+    [start] loc == here;
+    [all] ordered(m : move(here, there), w : walk(target));
+  };
+};
+instance Room r0, r1, r2, r3, r4, r5;
+next(r0, r1) := true; next(r1, r2) := true; next(r2, r3) := true;
+next(r3, r4) := true; next(r4, r5) := true;
+[start] loc := r0;
+[all] contains walk(r5);
+";
+
+#[test]
+fn a_condition_no_open_task_can_support_in_time_is_a_flaw_at_once() {
+    use planner::{Controllability, Flaw, PartialPlan, Resolver};
+    let m = model(CORRIDOR);
+    let mut pp = PartialPlan::new(&m, Controllability::None)
+        .unwrap()
+        .unwrap();
+    assert_eq!(pp.flaws(), vec![Flaw::UnrefinedTask(0)]);
+    let recurse = pp.resolvers(&Flaw::UnrefinedTask(0))[1].clone();
+    assert!(matches!(recurse, Resolver::Refine { .. }));
+    assert!(pp.apply(&recurse));
+    // `[start] loc == here` cannot be supported by the new subtasks: they
+    // start no earlier, and a move's new location comes 3 units after its
+    // start. So it is a flaw now, although open tasks change `loc`; its
+    // link to φ0's `loc := r0` binds `here` before the recursion goes on.
+    let flaws = pp.flaws();
+    let open: Vec<&Flaw> = flaws
+        .iter()
+        .filter(|f| matches!(f, Flaw::UnsupportedAssertion(_)))
+        .collect();
+    assert_eq!(open.len(), 1, "{flaws:?}");
+    assert!(flaws.contains(&Flaw::UnrefinedTask(1)));
+    let plan = solve(&m, &config());
+    let moves = |plan: &planner::Plan| -> Vec<String> {
+        primitives(plan)
+            .into_iter()
+            .filter(|a| a.starts_with("move"))
+            .collect()
+    };
+    assert_eq!(
+        moves(&plan),
+        ["r0", "r1", "r2", "r3", "r4"]
+            .iter()
+            .zip(["r1", "r2", "r3", "r4", "r5"])
+            .map(|(a, b)| format!("move({a}, {b})"))
+            .collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn a_condition_an_open_task_may_still_support_waits() {
+    use planner::{Controllability, Flaw, PartialPlan};
+    // The same method, asking also that the robot be at the target at its
+    // end: the open `walk` subtask may still move it there, so that
+    // condition waits while the one at the start is a flaw.
+    let text = CORRIDOR.replace(
+        "[start] loc == here;",
+        "[start] loc == here;\n    [end] loc == target;",
+    );
+    let m = model(&text);
+    let mut pp = PartialPlan::new(&m, Controllability::None)
+        .unwrap()
+        .unwrap();
+    let recurse = pp.resolvers(&Flaw::UnrefinedTask(0))[1].clone();
+    assert!(pp.apply(&recurse));
+    let open = pp
+        .flaws()
+        .into_iter()
+        .filter(|f| matches!(f, Flaw::UnsupportedAssertion(_)))
+        .count();
+    assert_eq!(open, 1);
+    let plan = solve(&m, &config());
+    let moves = primitives(&plan)
+        .into_iter()
+        .filter(|a| a.starts_with("move"))
+        .count();
+    assert_eq!(moves, 5);
 }
 
 /// A visa obtained before the trip: `getVisa` has no annotation, so only

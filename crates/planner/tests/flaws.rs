@@ -263,12 +263,13 @@ fn a_motivated_action_given_in_the_problem_must_refine_a_task() {
     assert!(pp.apply(&signal));
     assert!(!pp.flaws().contains(&Flaw::UnmotivatedAction(0)));
     // Had the drive task been refined by a new drive, the given one is left
-    // unmotivated with no open task to refine: only a new parent can take it.
+    // unmotivated with no open task to refine. Its only parent, a new
+    // deliver, would be motivated too with no task to take it: a dead end.
     assert!(pp.undo() && pp.undo());
     assert!(pp.apply(&rs[0]));
     assert!(pp.apply(&signal));
     assert!(pp.flaws().contains(&Flaw::UnmotivatedAction(0)));
-    assert_only_parent_insertions(&mut pp, 0);
+    assert_eq!(pp.resolvers(&Flaw::UnmotivatedAction(0)), vec![]);
     // And the planner finds the whole plan with it.
     let config = PlannerConfig {
         controllability: Controllability::None,
