@@ -277,7 +277,7 @@ impl<'m> Search<'m> {
                     depth,
                     penalty,
                 });
-                children.push((g + self.weight * h + penalty, h, child));
+                children.push((g + self.weight * h + penalty, h + penalty, child));
             }
         }
         match &mut self.open {
