@@ -20,7 +20,9 @@ pub enum Strategy {
     /// Depth-first dives solve big problems of FAPE's corpus that
     /// best-first does not finish (satellite_ipc8, logistics hierarchies),
     /// best-first the ones where the first dive goes wrong; best-first keeps
-    /// the portfolio complete where the plan space is infinite.
+    /// the portfolio complete where the plan space is infinite. With a task
+    /// network and [`Ranking::Portfolio`], the open-flaws dive is replaced by
+    /// an h_add best-first search that selects open goals before tasks.
     Portfolio,
 }
 

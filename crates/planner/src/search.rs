@@ -99,7 +99,16 @@ fn goto(
 /// tms, pipesworld, logistics p05-0…) in 10 s each, and lost one of the
 /// 53 solved (satellite_ipc4_timewindows p04). Ranking them with the other
 /// flaws by resolver count instead solved only 9 of those 18.
-fn select(plan: &mut PartialPlan<'_>, flaws: &[Flaw], hierarchical: bool) -> (Flaw, Vec<Resolver>) {
+///
+/// With `goals_first` (problems with a task network), open goals come
+/// before unrefined tasks, so that a method's own conditions are linked, and
+/// its variables bound, before its subtasks are refined.
+fn select(
+    plan: &mut PartialPlan<'_>,
+    flaws: &[Flaw],
+    hierarchical: bool,
+    goals_first: bool,
+) -> (Flaw, Vec<Resolver>) {
     let mut best: Option<((u8, usize), Flaw, Vec<Resolver>)> = None;
     let deferred = |plan: &PartialPlan<'_>, f: &Flaw| match f {
         Flaw::ConflictingAssertions(i, j) => {
@@ -127,9 +136,10 @@ fn select(plan: &mut PartialPlan<'_>, flaws: &[Flaw], hierarchical: bool) -> (Fl
             .count();
         let class = match f {
             _ if n <= 1 => 0,
-            _ if deferred(plan, f).is_some() => 3,
+            _ if deferred(plan, f).is_some() => 4,
             Flaw::ConflictingAssertions(..) => 1,
-            _ => 2,
+            Flaw::UnsupportedAssertion(_) if goals_first => 2,
+            _ => 3,
         };
         let key = (class, n);
         let forced = n <= 1;
@@ -177,6 +187,8 @@ struct Search<'m> {
     /// Expansions per turn in a portfolio.
     slice: u64,
     hierarchical: bool,
+    /// See [`select`].
+    goals_first: bool,
     controllability: Controllability,
 }
 
@@ -185,8 +197,7 @@ impl<'m> Search<'m> {
     fn new(
         model: &'m Model,
         config: &PlannerConfig,
-        strategy: Strategy,
-        ranking: Ranking,
+        (strategy, ranking, goals_first): Member,
     ) -> Result<Option<Search<'m>>, PlanError> {
         let Some(mut plan) = PartialPlan::new(model, config.controllability)? else {
             return Ok(None);
@@ -214,6 +225,7 @@ impl<'m> Search<'m> {
                 SLICE
             },
             hierarchical: !model.problem().tasks.is_empty(),
+            goals_first,
             controllability: config.controllability,
         }))
     }
@@ -250,7 +262,7 @@ impl<'m> Search<'m> {
             }
             return Step::Solved;
         }
-        let (_, resolvers) = select(plan, &flaws, self.hierarchical);
+        let (_, resolvers) = select(plan, &flaws, self.hierarchical, self.goals_first);
         let depth = self.nodes[id as usize].depth + 1;
         let mut children = Vec::new();
         for r in resolvers {
@@ -296,11 +308,47 @@ impl<'m> Search<'m> {
     }
 }
 
+/// One search of a portfolio: its strategy, its ranking, and whether it
+/// selects open goals before unrefined tasks (see [`select`]).
+type Member = (Strategy, Ranking, bool);
+
+/// The searches `config` asks for: one per strategy and ranking (best-first
+/// before depth-first, h_add before open flaws). The full portfolio of a
+/// problem with a task network replaces its open-flaws dive by an h_add
+/// best-first search that selects goals first. Measured on the corpus at
+/// 20 s: goals first alone solves hiking_ipc8-hier p1-2-8 (0.5 s) and
+/// p1-2-7 (0.75 s instead of 9 s) but loses race move_obj1/1b and
+/// handover-hier.2, which the usual order solves; the dives solved none
+/// of these five.
+fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
+    let strategies: &[Strategy] = match config.strategy {
+        Strategy::Portfolio => &[Strategy::BestFirst, Strategy::DepthFirst],
+        Strategy::BestFirst => &[Strategy::BestFirst],
+        Strategy::DepthFirst => &[Strategy::DepthFirst],
+    };
+    let rankings: &[Ranking] = match config.ranking {
+        Ranking::Portfolio => &[Ranking::HAdd, Ranking::OpenFlaws],
+        Ranking::HAdd => &[Ranking::HAdd],
+        Ranking::OpenFlaws => &[Ranking::OpenFlaws],
+    };
+    let mut members: Vec<Member> = strategies
+        .iter()
+        .flat_map(|&s| rankings.iter().map(move |&r| (s, r, false)))
+        .collect();
+    if hierarchical
+        && config.strategy == Strategy::Portfolio
+        && config.ranking == Ranking::Portfolio
+    {
+        members.pop();
+        members.push((Strategy::BestFirst, Ranking::HAdd, true));
+    }
+    members
+}
+
 /// Plans for `model`: refines φ0 until no flaw is left (TemPlan), under the
 /// limits of `config`, calling `progress` every `config.progress_every`
 /// expanded nodes. With [`Strategy::Portfolio`] or [`Ranking::Portfolio`]
-/// one search per strategy and ranking (best-first before depth-first, h_add
-/// before open flaws) runs side by side, [`SLICE`] (best-first) or
+/// the searches of [`members`] run side by side, [`SLICE`] (best-first) or
 /// [`DIVE_SLICE`] (depth-first) expansions each in turn,
 /// and the first answer wins (any one exhausting its space proves that no
 /// plan exists). `Err` only for models the planner cannot handle.
@@ -315,26 +363,14 @@ pub fn plan(
         stats.elapsed_seconds = started.elapsed().as_secs_f64();
         stats
     };
-    let strategies: &[Strategy] = match config.strategy {
-        Strategy::Portfolio => &[Strategy::BestFirst, Strategy::DepthFirst],
-        Strategy::BestFirst => &[Strategy::BestFirst],
-        Strategy::DepthFirst => &[Strategy::DepthFirst],
-    };
-    let rankings: &[Ranking] = match config.ranking {
-        Ranking::Portfolio => &[Ranking::HAdd, Ranking::OpenFlaws],
-        Ranking::HAdd => &[Ranking::HAdd],
-        Ranking::OpenFlaws => &[Ranking::OpenFlaws],
-    };
     let mut searches = Vec::new();
-    for &strategy in strategies {
-        for &ranking in rankings {
-            match Search::new(model, config, strategy, ranking)? {
-                Some(search) => searches.push(search),
-                None => {
-                    return Ok(Outcome::Unsolvable {
-                        stats: finish(stats),
-                    });
-                }
+    for member in members(config, !model.problem().tasks.is_empty()) {
+        match Search::new(model, config, member)? {
+            Some(search) => searches.push(search),
+            None => {
+                return Ok(Outcome::Unsolvable {
+                    stats: finish(stats),
+                });
             }
         }
     }

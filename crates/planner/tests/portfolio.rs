@@ -2,7 +2,8 @@
 //! different numbers of nodes: the ranking portfolio on blocks (h_add) and
 //! rovers (open flaws), interleaved, solves both within about twice the
 //! better ranking's nodes; the strategy portfolio solves a logistics
-//! hierarchy that depth-first dives solve and best-first does not.
+//! hierarchy that depth-first dives solve and best-first does not, and its
+//! goals-first member solves a hiking hierarchy.
 
 mod common;
 
@@ -82,8 +83,23 @@ fn the_strategy_portfolio_solves_what_the_dives_solve() {
     let dive = nodes_with(&logistics, Strategy::DepthFirst, Ranking::HAdd, 1_000);
     assert!(dive.is_some());
     assert!(nodes_with(&logistics, Strategy::BestFirst, Ranking::Portfolio, 10_000).is_none());
-    // Of the four searches, the h_add dive makes 16 expansions in every 160:
-    // the portfolio needs about ten times its nodes.
+    // Of the four searches, the h_add dive makes 16 expansions in every 208
+    // (the others are best-first): the portfolio needs about thirteen times
+    // its nodes.
     let portfolio = nodes_with(&logistics, Strategy::Portfolio, Ranking::Portfolio, 4_000);
-    assert!(portfolio.is_some_and(|n| n <= 11 * dive.unwrap_or(0)));
+    assert!(portfolio.is_some_and(|n| n <= 14 * dive.unwrap_or(0)));
+}
+
+#[test]
+fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
+    // hiking_ipc8-hier p1-2-8: the best-first search that selects open
+    // goals before tasks solves it in about 1 400 nodes; the usual flaw
+    // order does not within 2 000 (measured in release, and at 10 s).
+    let hiking = corpus_model(
+        "hiking_ipc8-hier",
+        "hiking_ipc8-hier.dom.anml",
+        "hiking_ipc8-hier.p1-2-8.pb.anml",
+    );
+    let portfolio = nodes_with(&hiking, Strategy::Portfolio, Ranking::Portfolio, 6_000);
+    assert!(portfolio.is_some(), "not solved in 6 000 nodes");
 }

@@ -69,7 +69,7 @@ enum StrategyArg {
     BestFirst,
     /// Depth-first, backtracking on the trail.
     Dfs,
-    /// Both, in interleaved searches; the first answer wins.
+    /// Both, in interleaved searches; the first answer wins (with tasks in the problem, and both rankings, the open-flaws dive gives way to a best-first search that links open goals before refining tasks).
     Portfolio,
 }
 
