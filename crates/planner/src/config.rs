@@ -20,9 +20,10 @@ pub enum Strategy {
     /// Depth-first dives solve big problems of FAPE's corpus that
     /// best-first does not finish (satellite_ipc8, logistics hierarchies),
     /// best-first the ones where the first dive goes wrong; best-first keeps
-    /// the portfolio complete where the plan space is infinite. With a task
-    /// network and [`Ranking::Portfolio`], the open-flaws dive is replaced by
-    /// an h_add best-first search that selects open goals before tasks.
+    /// the portfolio complete where the plan space is infinite. With
+    /// [`Ranking::Portfolio`], the open-flaws dive is replaced by an h_add
+    /// best-first search that selects open goals before tasks (problems with
+    /// a task network) or by an h_add dive that does not defer threats.
     Portfolio,
 }
 

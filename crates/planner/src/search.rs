@@ -97,21 +97,20 @@ fn goto(
 /// plan says which objects act) solved 18 more of the 88 corpus problems
 /// unsolved at 60 s (docks-flat.1, blocks p04-1, satellite_ipc8 p01–p03,
 /// tms, pipesworld, logistics p05-0…) in 10 s each, and lost one of the
-/// 53 solved (satellite_ipc4_timewindows p04). Ranking them with the other
-/// flaws by resolver count instead solved only 9 of those 18.
+/// 53 solved (satellite_ipc4_timewindows p04, which a member of the
+/// portfolio that does not defer them solves, see [`members`]). Ranking them
+/// with the other flaws by resolver count instead solved only 9 of those 18.
 ///
-/// With `goals_first` (problems with a task network), open goals come
-/// before unrefined tasks, so that a method's own conditions are linked, and
-/// its variables bound, before its subtasks are refined.
+/// [`FlawOrder`] changes two of these rules.
 fn select(
     plan: &mut PartialPlan<'_>,
     flaws: &[Flaw],
     hierarchical: bool,
-    goals_first: bool,
+    order: FlawOrder,
 ) -> (Flaw, Vec<Resolver>) {
     let mut best: Option<((u8, usize), Flaw, Vec<Resolver>)> = None;
     let deferred = |plan: &PartialPlan<'_>, f: &Flaw| match f {
-        Flaw::ConflictingAssertions(i, j) => {
+        Flaw::ConflictingAssertions(i, j) if order.defer_threats => {
             (!plan.same_state_variable(*i, *j)).then_some((*i, *j))
         }
         _ => None,
@@ -138,7 +137,7 @@ fn select(
             _ if n <= 1 => 0,
             _ if deferred(plan, f).is_some() => 4,
             Flaw::ConflictingAssertions(..) => 1,
-            Flaw::UnsupportedAssertion(_) if goals_first => 2,
+            Flaw::UnsupportedAssertion(_) if order.goals_first => 2,
             _ => 3,
         };
         let key = (class, n);
@@ -152,6 +151,25 @@ fn select(
     }
     let (_, f, rs) = best.expect("select is called with at least one flaw");
     (f, rs)
+}
+
+/// How [`select`] departs from its default order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct FlawOrder {
+    /// Open goals come before unrefined tasks (problems with a task
+    /// network): a method's own conditions are linked, and its variables
+    /// bound, before its subtasks are refined.
+    goals_first: bool,
+    /// Threats that exist only for some values of their arguments wait
+    /// (the default); `false` ranks them with the other threats.
+    defer_threats: bool,
+}
+
+impl FlawOrder {
+    const DEFAULT: FlawOrder = FlawOrder {
+        goals_first: false,
+        defer_threats: true,
+    };
 }
 
 /// Expansions a best-first search of a portfolio makes in its turn.
@@ -187,8 +205,7 @@ struct Search<'m> {
     /// Expansions per turn in a portfolio.
     slice: u64,
     hierarchical: bool,
-    /// See [`select`].
-    goals_first: bool,
+    order: FlawOrder,
     controllability: Controllability,
 }
 
@@ -197,7 +214,7 @@ impl<'m> Search<'m> {
     fn new(
         model: &'m Model,
         config: &PlannerConfig,
-        (strategy, ranking, goals_first): Member,
+        (strategy, ranking, order): Member,
     ) -> Result<Option<Search<'m>>, PlanError> {
         let Some(mut plan) = PartialPlan::new(model, config.controllability)? else {
             return Ok(None);
@@ -225,7 +242,7 @@ impl<'m> Search<'m> {
                 SLICE
             },
             hierarchical: !model.problem().tasks.is_empty(),
-            goals_first,
+            order,
             controllability: config.controllability,
         }))
     }
@@ -262,7 +279,7 @@ impl<'m> Search<'m> {
             }
             return Step::Solved;
         }
-        let (_, resolvers) = select(plan, &flaws, self.hierarchical, self.goals_first);
+        let (_, resolvers) = select(plan, &flaws, self.hierarchical, self.order);
         let depth = self.nodes[id as usize].depth + 1;
         let mut children = Vec::new();
         for r in resolvers {
@@ -308,18 +325,20 @@ impl<'m> Search<'m> {
     }
 }
 
-/// One search of a portfolio: its strategy, its ranking, and whether it
-/// selects open goals before unrefined tasks (see [`select`]).
-type Member = (Strategy, Ranking, bool);
+/// One search of a portfolio: its strategy, its ranking, its flaw order.
+type Member = (Strategy, Ranking, FlawOrder);
 
 /// The searches `config` asks for: one per strategy and ranking (best-first
-/// before depth-first, h_add before open flaws). The full portfolio of a
-/// problem with a task network replaces its open-flaws dive by an h_add
-/// best-first search that selects goals first. Measured on the corpus at
-/// 20 s: goals first alone solves hiking_ipc8-hier p1-2-8 (0.5 s) and
-/// p1-2-7 (0.75 s instead of 9 s) but loses race move_obj1/1b and
-/// handover-hier.2, which the usual order solves; the dives solved none
-/// of these five.
+/// before depth-first, h_add before open flaws), in the default flaw order.
+/// The full portfolio replaces its open-flaws dive:
+/// - with a task network, by an h_add best-first search that selects goals
+///   first. Measured on the corpus at 20 s: goals first alone solves
+///   hiking_ipc8-hier p1-2-8 (0.5 s) and p1-2-7 (0.75 s instead of 9 s) but
+///   loses race move_obj1/1b and handover-hier.2, which the usual order
+///   solves; the dives solved none of these five.
+/// - without one, by an h_add dive that does not defer threats, which
+///   solves satellite_ipc4_timewindows p04 in 208 nodes (0.12 s) where
+///   every search that defers them fails in 8 s.
 fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
     let strategies: &[Strategy] = match config.strategy {
         Strategy::Portfolio => &[Strategy::BestFirst, Strategy::DepthFirst],
@@ -333,14 +352,29 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
     };
     let mut members: Vec<Member> = strategies
         .iter()
-        .flat_map(|&s| rankings.iter().map(move |&r| (s, r, false)))
+        .flat_map(|&s| rankings.iter().map(move |&r| (s, r, FlawOrder::DEFAULT)))
         .collect();
-    if hierarchical
-        && config.strategy == Strategy::Portfolio
-        && config.ranking == Ranking::Portfolio
-    {
+    if config.strategy == Strategy::Portfolio && config.ranking == Ranking::Portfolio {
         members.pop();
-        members.push((Strategy::BestFirst, Ranking::HAdd, true));
+        members.push(if hierarchical {
+            (
+                Strategy::BestFirst,
+                Ranking::HAdd,
+                FlawOrder {
+                    goals_first: true,
+                    ..FlawOrder::DEFAULT
+                },
+            )
+        } else {
+            (
+                Strategy::DepthFirst,
+                Ranking::HAdd,
+                FlawOrder {
+                    defer_threats: false,
+                    ..FlawOrder::DEFAULT
+                },
+            )
+        });
     }
     members
 }

@@ -3,7 +3,8 @@
 //! rovers (open flaws), interleaved, solves both within about twice the
 //! better ranking's nodes; the strategy portfolio solves a logistics
 //! hierarchy that depth-first dives solve and best-first does not, and its
-//! goals-first member solves a hiking hierarchy.
+//! goals-first member solves a hiking hierarchy, and the member of a flat
+//! problem that does not defer threats a satellite problem.
 
 mod common;
 
@@ -102,4 +103,18 @@ fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
     );
     let portfolio = nodes_with(&hiking, Strategy::Portfolio, Ranking::Portfolio, 6_000);
     assert!(portfolio.is_some(), "not solved in 6 000 nodes");
+}
+
+#[test]
+fn the_portfolio_of_a_flat_problem_has_a_dive_that_does_not_defer_threats() {
+    // satellite_ipc4_timewindows p04: the dive that separates threats on
+    // unbound arguments at once solves it in about 200 nodes; the searches
+    // that defer them do not within 50 000 (measured in release, 8 s each).
+    let satellite = corpus_model(
+        "satellite_ipc4_timewindows",
+        "satellite_ipc4_timewindows.dom.anml",
+        "satellite_ipc4_timewindows.p04_pfile4.pb.anml",
+    );
+    let portfolio = nodes_with(&satellite, Strategy::Portfolio, Ranking::Portfolio, 3_000);
+    assert!(portfolio.is_some(), "not solved in 3 000 nodes");
 }

@@ -69,7 +69,7 @@ enum StrategyArg {
     BestFirst,
     /// Depth-first, backtracking on the trail.
     Dfs,
-    /// Both, in interleaved searches; the first answer wins (with tasks in the problem, and both rankings, the open-flaws dive gives way to a best-first search that links open goals before refining tasks).
+    /// Both, in interleaved searches; the first answer wins (with both rankings, the open-flaws dive gives way to a best-first search that links open goals before refining tasks when the problem has tasks, else to a dive that separates every threat at once).
     Portfolio,
 }
 
