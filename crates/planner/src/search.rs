@@ -316,7 +316,8 @@ impl<'m> Search<'m> {
                 }
             }
             Open::Depth(stack) => {
-                // Best (least h, then first listed) on top.
+                // Best (least h plus penalty, so that a dive tries
+                // motivated insertions last; then first listed) on top.
                 children.sort_by_key(|&(_, h, child)| (Reverse(h), Reverse(child)));
                 stack.extend(children.into_iter().map(|(_, _, c)| c));
             }
