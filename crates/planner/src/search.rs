@@ -336,7 +336,8 @@ type Member = (Strategy, Ranking, FlawOrder);
 ///   first. Measured on the corpus at 20 s: goals first alone solves
 ///   hiking_ipc8-hier p1-2-8 (0.5 s) and p1-2-7 (0.75 s instead of 9 s) but
 ///   loses race move_obj1/1b and handover-hier.2, which the usual order
-///   solves; the dives solved none of these five.
+///   solves; no dive solved p1-2-8, move_obj1/1b or handover-hier.2 in
+///   10 s.
 /// - without one, by an h_add dive that does not defer threats, which
 ///   solves satellite_ipc4_timewindows p04 in 208 nodes (0.12 s) where
 ///   every search that defers them fails in 8 s.
