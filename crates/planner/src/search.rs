@@ -333,11 +333,12 @@ type Member = (Strategy, Ranking, FlawOrder);
 /// before depth-first, h_add before open flaws), in the default flaw order.
 /// The full portfolio replaces its open-flaws dive:
 /// - with a task network, by an h_add best-first search that selects goals
-///   first. Measured on the corpus at 20 s: goals first alone solves
-///   hiking_ipc8-hier p1-2-8 (0.5 s) and p1-2-7 (0.75 s instead of 9 s) but
-///   loses race move_obj1/1b and handover-hier.2, which the usual order
-///   solves; no dive solved p1-2-8, move_obj1/1b or handover-hier.2 in
-///   10 s.
+///   first. Measured on the corpus at 20 s with goals first in every
+///   search: hiking_ipc8-hier p1-2-8 solved (1.2 s) and p1-2-7 in 0.75 s
+///   instead of 9 s, but race move_obj1/1b and handover-hier.2, which the
+///   usual order solves, lost. The h_add best-first search alone, goals
+///   first, solves p1-2-8 in 1 430 nodes (0.45 s); no dive solved p1-2-8,
+///   move_obj1/1b or handover-hier.2 in 10 s.
 /// - without one, by an h_add dive that does not defer threats, which
 ///   solves satellite_ipc4_timewindows p04 in 208 nodes (0.12 s) where
 ///   every search that defers them fails in 8 s.

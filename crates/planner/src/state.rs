@@ -73,6 +73,14 @@ fn refinements_of(model: &Model, task: TaskId) -> impl Iterator<Item = (Template
     methods.chain(actions)
 }
 
+/// The action a template instantiates (for a method, the method's action).
+fn template_action(model: &Model, t: Template) -> ActionId {
+    match t {
+        Template::Action(a) => a,
+        Template::Method(m) => model.method(m).action,
+    }
+}
+
 /// Every task of the model, by id.
 fn task_ids(model: &Model) -> impl Iterator<Item = TaskId> + '_ {
     model.tasks().iter().map(|t| {
@@ -103,11 +111,9 @@ fn task_change_delays(model: &Model) -> Vec<Vec<Option<i64>>> {
         .map(|task| {
             refinements_of(model, task)
                 .filter_map(|(t, ch)| {
-                    let action = match t {
-                        Template::Action(a) => a,
-                        Template::Method(m) => model.method(m).action,
-                    };
-                    let duration = model.action(action).duration_constraint();
+                    let duration = model
+                        .action(template_action(model, t))
+                        .duration_constraint();
                     let net = crate::heuristic::template_network(ch, &duration)?;
                     let tp = |t: chronicle::TimepointId| stnu::Timepoint::new(t.index());
                     // The least `x − start`: minus the greatest `start − x`.
@@ -356,11 +362,7 @@ impl<'m> Prepared<'m> {
         let mut freely_motivated = vec![false; model.tasks().len()];
         for task in task_ids(model) {
             for (t, ch) in refinements_of(model, task) {
-                let action = match t {
-                    Template::Action(a) => a,
-                    Template::Method(m) => model.method(m).action,
-                };
-                if !model.action(action).motivated {
+                if !model.action(template_action(model, t)).motivated {
                     for sub in &ch.tasks {
                         for (d, &under) in task_descendants[sub.task.index()].iter().enumerate() {
                             freely_motivated[d] |= under;
@@ -402,10 +404,7 @@ impl<'m> Prepared<'m> {
 
     /// The action a template instantiates.
     pub(crate) fn action_of(&self, t: Template) -> ActionId {
-        match t {
-            Template::Action(a) => a,
-            Template::Method(m) => self.model.method(m).action,
-        }
+        template_action(self.model, t)
     }
 }
 

@@ -91,18 +91,24 @@ fn the_strategy_portfolio_solves_what_the_dives_solve() {
     assert!(portfolio.is_some_and(|n| n <= 14 * dive.unwrap_or(0)));
 }
 
+/// Whether the default portfolio solves the corpus problem within `budget`
+/// expanded nodes.
+fn portfolio_solves(folder: &str, domain: &str, problem: &str, budget: u64) -> bool {
+    let model = corpus_model(folder, domain, problem);
+    nodes_with(&model, Strategy::Portfolio, Ranking::Portfolio, budget).is_some()
+}
+
 #[test]
 fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
     // hiking_ipc8-hier p1-2-8: the best-first search that selects open
     // goals before tasks solves it in about 1 400 nodes; the usual flaw
     // order does not within 2 000 (measured in release, and at 10 s).
-    let hiking = corpus_model(
+    assert!(portfolio_solves(
         "hiking_ipc8-hier",
         "hiking_ipc8-hier.dom.anml",
         "hiking_ipc8-hier.p1-2-8.pb.anml",
-    );
-    let portfolio = nodes_with(&hiking, Strategy::Portfolio, Ranking::Portfolio, 6_000);
-    assert!(portfolio.is_some(), "not solved in 6 000 nodes");
+        6_000
+    ));
 }
 
 #[test]
@@ -110,11 +116,10 @@ fn the_portfolio_of_a_flat_problem_has_a_dive_that_does_not_defer_threats() {
     // satellite_ipc4_timewindows p04: the dive that separates threats on
     // unbound arguments at once solves it in about 200 nodes; the searches
     // that defer them do not within 50 000 (measured in release, 8 s each).
-    let satellite = corpus_model(
+    assert!(portfolio_solves(
         "satellite_ipc4_timewindows",
         "satellite_ipc4_timewindows.dom.anml",
         "satellite_ipc4_timewindows.p04_pfile4.pb.anml",
-    );
-    let portfolio = nodes_with(&satellite, Strategy::Portfolio, Ranking::Portfolio, 3_000);
-    assert!(portfolio.is_some(), "not solved in 3 000 nodes");
+        3_000
+    ));
 }
