@@ -6,7 +6,7 @@ use chronicle::{Constraint, Delay, Term, Time, Value};
 use serde::Serialize;
 
 use crate::bindings::Arg;
-use crate::state::{Disjuncts, PartialPlan, Template};
+use crate::state::{PartialPlan, Separations, Template};
 
 /// A flaw of a partial plan: what keeps it from being a solution.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize)]
@@ -164,8 +164,9 @@ impl PartialPlan<'_> {
         flaws
     }
 
-    /// Whether `time` may come at least `delay` after timepoint `from` (the
-    /// earliest or latest schedule shows it, else a shortest path).
+    /// Whether `time` may come at least `delay` after timepoint `from`:
+    /// `time − from ≥ delay` is possible unless `time − from ≤ delay − 1` is
+    /// entailed.
     fn may_follow_by(&mut self, from: chronicle::TimepointId, time: Time, delay: i64) -> bool {
         if delay <= crate::state::UNBOUNDED_DELAY {
             return true;
@@ -174,15 +175,7 @@ impl PartialPlan<'_> {
             self.stn_of[from.index()],
             self.stn_of[time.timepoint.index()],
         );
-        let bound = delay - time.offset;
-        let gap = |x: Option<i64>, y: Option<i64>| x.zip(y).map(|(x, y)| y - x);
-        if gap(self.stn.earliest(f), self.stn.earliest(t)).is_some_and(|g| g >= bound)
-            || gap(self.stn.latest(f), self.stn.latest(t)).is_some_and(|g| g >= bound)
-        {
-            return true;
-        }
-        // `t − f ≥ bound` is possible unless `t − f ≤ bound − 1` is entailed.
-        !self.stn.within(f, t, bound - 1)
+        !self.stn.within(f, t, delay - time.offset - 1)
     }
 
     /// Whether assertions `i` and `j` are on the same ground state variable
@@ -210,10 +203,12 @@ impl PartialPlan<'_> {
                     if self.safe_pairs.contains(&(i, j)) {
                         continue;
                     }
-                    if self.may_conflict(i, j) {
-                        found.push((i, j));
-                    } else {
-                        self.mark_safe(i, j);
+                    match self.unentailed_separations(i, j) {
+                        Some(separations) => {
+                            self.current_separations.insert((i, j), separations);
+                            found.push((i, j));
+                        }
+                        None => self.mark_safe(i, j),
                     }
                 }
             }
@@ -224,24 +219,23 @@ impl PartialPlan<'_> {
     /// The separation disjuncts of a possibly conflicting pair, `None` when
     /// the pair cannot conflict (some separation is entailed).
     pub(crate) fn separations(&mut self, i: usize, j: usize) -> Option<Vec<Vec<Constraint>>> {
-        let (raw, merged) = self.unentailed_separations(i, j)?;
+        let (raw, merged) = self.current_or_unentailed_separations(i, j)?;
         Some(merged.unwrap_or_else(|| raw.to_vec()))
     }
 
-    /// Whether the pair may conflict: [`separations`](Self::separations)
-    /// without building the disjuncts it returns.
-    fn may_conflict(&mut self, i: usize, j: usize) -> bool {
-        self.unentailed_separations(i, j).is_some()
+    /// [`unentailed_separations`](Self::unentailed_separations), taken from
+    /// what [`conflicts`](Self::conflicts) found in this state if it did.
+    fn current_or_unentailed_separations(&mut self, i: usize, j: usize) -> Option<Separations> {
+        match self.current_separations.remove(&(i, j)) {
+            Some(s) => Some(s),
+            None => self.unentailed_separations(i, j),
+        }
     }
 
     /// The cached disjuncts of the pair and, when some meet and strict
     /// orderings merge, the merged list; `None` when the arguments cannot
     /// unify, the windows order the pair, or a disjunct is entailed.
-    fn unentailed_separations(
-        &mut self,
-        i: usize,
-        j: usize,
-    ) -> Option<(Disjuncts, Option<Vec<Vec<Constraint>>>)> {
+    fn unentailed_separations(&mut self, i: usize, j: usize) -> Option<Separations> {
         let (a, b) = (&self.assertions[i].assertion, &self.assertions[j].assertion);
         for (x, y) in a.state_variable.args.iter().zip(&b.state_variable.args) {
             if !self.bindings.can_unify(self.arg(*x), self.arg(*y)) {
@@ -278,25 +272,13 @@ impl PartialPlan<'_> {
             Constraint::Neq(a, b) => self.bindings.entails_neq(self.arg(*a), self.arg(*b)),
             Constraint::Temporal(t) => {
                 let (f, to) = (self.stn_of[t.from.index()], self.stn_of[t.to.index()]);
+                // `within` answers from the origin's bounds first.
                 let upper = |p: &mut Self, x: stnu::Timepoint, y: stnu::Timepoint, m: i64| {
                     if x == y {
-                        return 0 <= m;
+                        0 <= m
+                    } else {
+                        p.stn.within(x, y, m)
                     }
-                    let (ex, ey) = (p.stn.earliest(x), p.stn.earliest(y));
-                    let (lx, ly) = (p.stn.latest(x), p.stn.latest(y));
-                    if let (Some(l), Some(e)) = (ly, ex)
-                        && l - e <= m
-                    {
-                        return true;
-                    }
-                    // The earliest and the latest schedules are consistent:
-                    // if either has `y − x > m`, it is not entailed.
-                    if matches!((ex, ey), (Some(a), Some(b)) if b - a > m)
-                        || matches!((lx, ly), (Some(a), Some(b)) if b - a > m)
-                    {
-                        return false;
-                    }
-                    p.stn.within(x, y, m)
                 };
                 let max_ok = match t.max {
                     None => true,
@@ -438,11 +420,17 @@ impl PartialPlan<'_> {
     /// separation to offer (what [`resolvers`](Self::resolvers) would list),
     /// counting cheap binding-only disjuncts first and stopping at two.
     pub(crate) fn forced_threat(&mut self, i: usize, j: usize) -> bool {
-        // Borrowed from the cache, not copied as `separations` does.
-        let Some((raw, merged)) = self.unentailed_separations(i, j) else {
+        // Taken from this state's conflicts, put back once counted.
+        let Some((raw, merged)) = self.current_or_unentailed_separations(i, j) else {
             return true;
         };
-        let disjuncts: &[Vec<Constraint>] = merged.as_deref().unwrap_or(&raw);
+        let forced = self.offers_at_most_one(merged.as_deref().unwrap_or(&raw));
+        self.current_separations.insert((i, j), (raw, merged));
+        forced
+    }
+
+    /// Whether at most one of `disjuncts` is possible.
+    fn offers_at_most_one(&mut self, disjuncts: &[Vec<Constraint>]) -> bool {
         let temporal = |d: &Vec<Constraint>| d.iter().any(|c| matches!(c, Constraint::Temporal(_)));
         let mut offered = 0;
         for d in disjuncts

@@ -509,6 +509,10 @@ impl From<crate::bindings::Wipeout> for Dead {
 /// The separation disjuncts of a pair of assertions, shared by the cache.
 pub(crate) type Disjuncts = Rc<[Vec<Constraint>]>;
 
+/// A pair's separation disjuncts and, when some meet and strict orderings
+/// merge, the merged list.
+pub(crate) type Separations = (Disjuncts, Option<Vec<Vec<Constraint>>>);
+
 #[derive(Clone, Copy, Debug)]
 enum Undo {
     /// A pair of assertions was found unable to conflict.
@@ -573,6 +577,11 @@ pub struct PartialPlan<'m> {
     /// Recomputing them at every node for every possibly conflicting pair was
     /// a fifth of the time per node on the dock-worker-robots example.
     separation_cache: Vec<FxHashMap<usize, Option<Disjuncts>>>,
+    /// The pairs [`conflicts`](Self::conflicts) found possibly conflicting,
+    /// with their unentailed separations, for the state it saw: emptied by
+    /// every `push` and `undo`, so that flaw selection and the threat's
+    /// resolvers reuse them instead of asking the STN again.
+    pub(crate) current_separations: FxHashMap<(usize, usize), Separations>,
 }
 
 impl<'m> PartialPlan<'m> {
@@ -613,6 +622,7 @@ impl<'m> PartialPlan<'m> {
             levels: Vec::new(),
             safe_pairs: FxHashSet::default(),
             separation_cache: Vec::new(),
+            current_separations: FxHashMap::default(),
             stn,
         };
         plan.chronicle.variables.clear();
@@ -760,6 +770,7 @@ impl<'m> PartialPlan<'m> {
         });
         self.bindings.push();
         self.stn.push();
+        self.current_separations.clear();
     }
 
     /// Closes the innermost decision level, restoring the plan it was opened
@@ -794,6 +805,7 @@ impl<'m> PartialPlan<'m> {
         self.links.truncate(l.links);
         self.bindings.pop();
         self.stn.pop();
+        self.current_separations.clear();
         true
     }
 

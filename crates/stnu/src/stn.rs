@@ -547,8 +547,22 @@ impl Stn {
     /// reached within `bound` exactly when its key is at most
     /// `bound − p(to)`). A query about two unrelated timepoints no longer
     /// explores all that is reachable from `from`.
+    ///
+    /// Answered in O(1) first when the bounds to and from the origin decide
+    /// it: the path through the origin gives `d(from, to) ≤ latest(to) −
+    /// earliest(from)`, and the earliest and the latest schedules, which
+    /// satisfy every constraint, give `d(from, to) ≥ s(to) − s(from)`.
     pub fn within(&mut self, from: Timepoint, to: Timepoint, bound: i64) -> bool {
-        if self.check(to).is_err() {
+        if self.check(to).is_err() || self.check(from).is_err() {
+            return false;
+        }
+        let gap = |a: Option<i64>, b: Option<i64>| a.zip(b).map(|(a, b)| b - a);
+        if gap(self.earliest(from), self.latest(to)).is_some_and(|g| g <= bound) {
+            return true;
+        }
+        if gap(self.earliest(from), self.earliest(to)).is_some_and(|g| g > bound)
+            || gap(self.latest(from), self.latest(to)).is_some_and(|g| g > bound)
+        {
             return false;
         }
         let limit = bound.saturating_sub(self.potential[to.index()]);
