@@ -652,9 +652,15 @@ impl<'m> PartialPlan<'m> {
             let template = Template::Action(a.action);
             let args: Vec<Term> = a.args.iter().map(|&t| renaming.term(t)).collect();
             let (s, e) = (renaming.timepoint(a.start), renaming.timepoint(a.end));
-            if plan
-                .instantiate(template, Some((s, e)), Some(&args), None)
-                .is_err()
+            let end = plan.plan_end;
+            let within = [s, e].into_iter().all(|t| {
+                let t = plan.stn_of[t.index()];
+                t == end || plan.add_stn(t, end, Some(0), None, false).is_ok()
+            });
+            if !within
+                || plan
+                    .instantiate(template, Some((s, e)), Some(&args), None)
+                    .is_err()
                 || plan.close().is_err()
             {
                 return Ok(None);
@@ -672,6 +678,18 @@ impl<'m> PartialPlan<'m> {
             }
         }
         self.register(imported, None)?;
+        // φ0's tasks happen within φ0, like every action (the plan's
+        // horizon; an exogenous event of φ0 may come later).
+        let end = self.plan_end;
+        for k in 0..self.tasks.len() {
+            let (s, e) = (self.tasks[k].task.start, self.tasks[k].task.end);
+            for t in [s, e] {
+                let t = self.stn_of[t.index()];
+                if t != end {
+                    self.add_stn(t, end, Some(0), None, false)?;
+                }
+            }
+        }
         self.close()
     }
 

@@ -2,8 +2,9 @@
 //! do not exercise: a `motivated` primitive inserted as a supporter and given
 //! a new parent (or none possible), a subtask placed outside its action's
 //! interval, conditions that wait for open tasks only while those may
-//! support them in time, and required concurrency (an effect that needs a
-//! condition coming after it).
+//! support them in time, required concurrency (an effect that needs a
+//! condition coming after it), and tasks of φ0 with fixed intervals, which
+//! end within the plan.
 
 mod common;
 
@@ -275,4 +276,38 @@ fn required_concurrency_is_planned() {
         lift.start < defuse.start && defuse.end < lift.end,
         "{plan:#?}"
     );
+}
+
+/// Two docks open at fixed times, as `dockpile` in FAPE's docks-full-hier
+/// p5b: the later one ends after everything else the plan needs. φ0's end
+/// must still come after it (the validator's horizon): the planner used to
+/// leave φ0's own tasks unbounded by φ0's end and scheduled that end at 20.
+const FIXED_TASKS: &str = "
+type Pile;
+predicate available(Pile p);
+predicate used(Pile p);
+action dock(Pile p) {
+  motivated;
+  [start] available(p) := true;
+  [end] available(p) := false;
+};
+action use(Pile p) {
+  duration := 2;
+  [all] available(p) == true;
+  [end] used(p) := true;
+};
+instance Pile p1, p2;
+[start] { used(p1) := false; used(p2) := false; };
+[5, 20] dock(p1);
+[10, 25] dock(p2);
+[end] used(p1) == true;
+";
+
+#[test]
+fn fixed_tasks_of_the_problem_end_within_the_plan() {
+    let m = model(FIXED_TASKS);
+    let plan = solve(&m, &config());
+    let last = plan.actions.iter().map(|a| a.end).max().expect("actions");
+    assert_eq!(last, 25, "{plan:#?}");
+    assert!(plan.makespan >= 25, "{plan:#?}");
 }
