@@ -652,11 +652,9 @@ impl<'m> PartialPlan<'m> {
             let template = Template::Action(a.action);
             let args: Vec<Term> = a.args.iter().map(|&t| renaming.term(t)).collect();
             let (s, e) = (renaming.timepoint(a.start), renaming.timepoint(a.end));
-            let end = plan.plan_end;
-            let within = [s, e].into_iter().all(|t| {
-                let t = plan.stn_of[t.index()];
-                t == end || plan.add_stn(t, end, Some(0), None, false).is_ok()
-            });
+            let within = [s, e]
+                .into_iter()
+                .all(|t| plan.ends_within_plan(plan.stn_of[t.index()]).is_ok());
             if !within
                 || plan
                     .instantiate(template, Some((s, e)), Some(&args), None)
@@ -680,17 +678,21 @@ impl<'m> PartialPlan<'m> {
         self.register(imported, None)?;
         // φ0's tasks happen within φ0, like every action (the plan's
         // horizon; an exogenous event of φ0 may come later).
-        let end = self.plan_end;
         for k in 0..self.tasks.len() {
             let (s, e) = (self.tasks[k].task.start, self.tasks[k].task.end);
             for t in [s, e] {
-                let t = self.stn_of[t.index()];
-                if t != end {
-                    self.add_stn(t, end, Some(0), None, false)?;
-                }
+                self.ends_within_plan(self.stn_of[t.index()])?;
             }
         }
         self.close()
+    }
+
+    /// Adds `t ≤ end of φ0` (nothing for φ0's end itself).
+    fn ends_within_plan(&mut self, t: stnu::Timepoint) -> Result<(), Dead> {
+        if t == self.plan_end {
+            return Ok(());
+        }
+        self.add_stn(t, self.plan_end, Some(0), None, false)
     }
 
     /// Removes the elements `import` appended, keeping variables and timepoints.
@@ -1015,7 +1017,6 @@ impl<'m> PartialPlan<'m> {
             self.bindings.add_var(d.clone());
         }
         let origin = self.stn.origin();
-        let end_bound = self.plan_end;
         for j in 0..ch.timepoints.len() {
             let shared = match interval {
                 Some((s, _)) if j == ch.start.index() => Some(self.stn_of[s.index()]),
@@ -1027,7 +1028,7 @@ impl<'m> PartialPlan<'m> {
                 None => {
                     let t = self.stn.add_timepoint();
                     self.add_stn(origin, t, Some(0), None, false)?;
-                    self.add_stn(t, end_bound, Some(0), None, false)?;
+                    self.ends_within_plan(t)?;
                     t
                 }
             };
