@@ -272,23 +272,15 @@ impl PartialPlan<'_> {
             Constraint::Neq(a, b) => self.bindings.entails_neq(self.arg(*a), self.arg(*b)),
             Constraint::Temporal(t) => {
                 let (f, to) = (self.stn_of[t.from.index()], self.stn_of[t.to.index()]);
-                // `within` answers from the origin's bounds first.
-                let upper = |p: &mut Self, x: stnu::Timepoint, y: stnu::Timepoint, m: i64| {
-                    if x == y {
-                        0 <= m
-                    } else {
-                        p.stn.within(x, y, m)
-                    }
-                };
                 let max_ok = match t.max {
                     None => true,
-                    Some(Delay::Const(m)) => upper(self, f, to, m),
+                    Some(Delay::Const(m)) => self.stn.within(f, to, m),
                     Some(Delay::Var { .. }) => false,
                 };
                 max_ok
                     && match t.min {
                         None => true,
-                        Some(Delay::Const(m)) => upper(self, to, f, -m),
+                        Some(Delay::Const(m)) => self.stn.within(to, f, -m),
                         Some(Delay::Var { .. }) => false,
                     }
             }

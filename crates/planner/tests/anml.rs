@@ -307,6 +307,9 @@ instance Pile p1, p2;
 fn fixed_tasks_of_the_problem_end_within_the_plan() {
     let m = model(FIXED_TASKS);
     let plan = solve(&m, &config());
-    // φ0's end (its timepoint 1) comes after the later dock's end.
-    assert!(plan.problem.timepoints[1] >= 25, "{plan:#?}");
+    // φ0's end comes after the later dock's end.
+    assert!(
+        plan.problem.timepoints[m.problem().end.index()] >= 25,
+        "{plan:#?}"
+    );
 }
