@@ -16,7 +16,7 @@ pub(crate) struct Universe {
 }
 
 /// The greatest number of integers a bounded integer type may bring.
-const MAX_INTEGERS: usize = 4096;
+const MAX_INTEGERS: usize = 1 << 16;
 
 impl Universe {
     pub(crate) fn new(objects: usize, mut ints: Vec<i64>) -> Result<Universe, PlanError> {

@@ -12,7 +12,8 @@
 //! with that very effect). It stays an over-approximation of what a plan
 //! can reach, so pruning by it loses no plan.
 //!
-//! Grounding is capped ([`MAX_GROUND_ACTIONS`]); beyond it the heuristic falls
+//! Grounding is capped ([`MAX_GROUND_ACTIONS`] ground actions,
+//! [`MAX_GROUNDING_TRIES`] values tried); beyond it the heuristic falls
 //! back to counting open goals and tasks, with no pruning.
 
 use std::collections::HashMap;
@@ -24,6 +25,20 @@ use crate::state::PartialPlan;
 
 /// The most ground actions the analysis builds before giving up.
 pub(crate) const MAX_GROUND_ACTIONS: usize = 200_000;
+
+/// The most values the grounding tries (over all templates and variables)
+/// before giving up: it bounds the enumeration's work, which ground actions
+/// alone do not when most partial assignments fail their constraints.
+const MAX_GROUNDING_TRIES: usize = 20_000_000;
+
+/// What the grounding may still spend.
+#[derive(Clone, Copy, Debug)]
+struct Budget {
+    /// Ground actions it may still build.
+    actions: usize,
+    /// Values it may still try.
+    tries: usize,
+}
 
 /// A ground fluent: state variable, argument values, value (value indices).
 type Fluent = (usize, Vec<u32>, u32);
@@ -123,13 +138,14 @@ pub(crate) struct Reachability {
 }
 
 /// Enumerates the assignments of `domains` that satisfy the binding
-/// constraints of `ch`, calling `each`; `false` when `budget` runs out.
+/// constraints of `ch`, calling `each`; `false` when `budget` runs out
+/// (each value tried and each assignment found spends one of its units).
 fn ground_chronicle(
     model: &Model,
     values: &Values,
     ch: &Chronicle,
     domains: &[Domain],
-    budget: &mut usize,
+    budget: &mut Budget,
     each: &mut dyn FnMut(&[u32]),
 ) -> bool {
     let arg = |t: Term| -> Option<Arg> {
@@ -183,33 +199,75 @@ fn ground_chronicle(
     if !checks[0].iter().all(|c| holds(c, &[])) {
         return true;
     }
+    // A variable that a table constraint defines from earlier variables
+    // (an action's duration `slew_time(d_prev, d_new)`) takes the table's
+    // value only, instead of every value of its domain in turn.
+    let defined_by: Vec<Option<&Constraint>> = (0..n)
+        .map(|k| {
+            ch.constraints.iter().find(|c| match c {
+                Constraint::Table { args, value, .. } => {
+                    matches!(value, Term::Var(v) if v.index() == k)
+                        && args.iter().all(|a| match a {
+                            Term::Var(v) => v.index() < k,
+                            Term::Value(_) => true,
+                        })
+                }
+                _ => false,
+            })
+        })
+        .collect();
+    let options_at = |k: usize, vals: &[u32]| -> Vec<u32> {
+        match defined_by[k] {
+            Some(Constraint::Table { constant, args, .. }) => {
+                let args: Option<Vec<chronicle::Value>> = args
+                    .iter()
+                    .map(|&a| match a {
+                        Term::Var(v) => Some(values.value(vals[v.index()])),
+                        Term::Value(x) => Some(x),
+                    })
+                    .collect();
+                args.and_then(|args| model.constant(*constant).value(&args))
+                    .and_then(|v| values.universe.index(v))
+                    .filter(|&x| domains[k].contains(x))
+                    .into_iter()
+                    .collect()
+            }
+            _ => domains[k].iter().collect(),
+        }
+    };
     let mut vals = vec![0u32; n];
-    let options: Vec<Vec<u32>> = domains.iter().map(|d| d.iter().collect()).collect();
+    let mut options: Vec<Vec<u32>> = vec![Vec::new(); n];
     // Iterative depth-first enumeration.
     let mut pos = vec![0usize; n];
     let mut k = 0usize;
     if n == 0 {
-        if *budget == 0 {
+        if budget.actions == 0 {
             return false;
         }
-        *budget -= 1;
+        budget.actions -= 1;
         each(&vals);
         return true;
     }
+    options[0] = options_at(0, &vals);
     loop {
         if pos[k] < options[k].len() {
+            if budget.tries == 0 {
+                return false;
+            }
+            budget.tries -= 1;
             vals[k] = options[k][pos[k]];
             pos[k] += 1;
             if checks[k + 1].iter().all(|c| holds(c, &vals)) {
                 if k + 1 == n {
-                    if *budget == 0 {
+                    if budget.actions == 0 {
                         return false;
                     }
-                    *budget -= 1;
+                    budget.actions -= 1;
                     each(&vals);
                 } else {
                     k += 1;
                     pos[k] = 0;
+                    options[k] = options_at(k, &vals);
                 }
             }
         } else if k == 0 {
@@ -272,7 +330,10 @@ impl Reachability {
         }
         // Ground actions: preconditions and effects as fluent indices.
         let mut actions: Vec<GroundAction> = Vec::new();
-        let mut budget = MAX_GROUND_ACTIONS;
+        let mut budget = Budget {
+            actions: MAX_GROUND_ACTIONS,
+            tries: MAX_GROUNDING_TRIES,
+        };
         for (i, template) in model.actions().iter().enumerate() {
             let id = model.action_by_name(&template.name)?;
             if !model.is_primitive(id) {
@@ -449,5 +510,61 @@ impl PartialPlan<'_> {
             .filter(|i| i.refines.is_none() && model.action(i.action).motivated)
             .count() as u64;
         Some(h)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(text: &str) -> Model {
+        let mut sources = anml_parser::Sources::new();
+        let id = sources.add("test.anml", text);
+        let lowered = chronicle::parse_and_lower(&sources, &[id]);
+        assert!(
+            lowered.diagnostics.iter().all(|d| !d.is_error()),
+            "{:?}",
+            lowered.diagnostics
+        );
+        lowered.model.expect("a model")
+    }
+
+    /// A duration given by a table of its action's parameters is read from
+    /// the table: 3 + 9 + 9 values tried, not one per integer of its range
+    /// ([1, 5000], all in the universe here) for each of the 9 pairs.
+    #[test]
+    fn a_duration_defined_by_a_table_is_looked_up_not_enumerated() {
+        let m = model(
+            "type Dir;
+             instance Dir a, b, c;
+             constant integer [1,99999] slew(Dir x, Dir y);
+             action turn(Dir x, Dir y) { duration := slew(x, y); };
+             slew(a,a) := 1; slew(a,b) := 2; slew(a,c) := 3;
+             slew(b,a) := 4; slew(b,b) := 5; slew(b,c) := 6;
+             slew(c,a) := 7; slew(c,b) := 8; slew(c,c) := 5000;",
+        );
+        let values = Values::new(&m, (1..=5000).collect()).expect("values");
+        let ch = &m.actions()[0].chronicle;
+        let domains: Vec<Domain> = ch
+            .variables
+            .iter()
+            .map(|v| values.domain_of(&m, &v.value_type).expect("a domain"))
+            .collect();
+        let mut budget = Budget {
+            actions: 100,
+            tries: 1000,
+        };
+        let mut found = Vec::new();
+        let complete = ground_chronicle(&m, &values, ch, &domains, &mut budget, &mut |vals| {
+            found.push(vals.to_vec())
+        });
+        assert!(complete);
+        assert_eq!(1000 - budget.tries, 21);
+        let durations: Vec<Option<i64>> = found
+            .iter()
+            .map(|vals| vals.iter().find_map(|&x| values.universe.int(x)))
+            .collect();
+        let table = [1, 2, 3, 4, 5, 6, 7, 8, 5000];
+        assert_eq!(durations, table.map(Some));
     }
 }

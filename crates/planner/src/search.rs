@@ -5,6 +5,7 @@
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::rc::Rc;
 use std::time::Instant;
 
 use chronicle::Model;
@@ -13,7 +14,7 @@ use crate::config::{
     Controllability, Outcome, PlanError, PlannerConfig, Progress, Ranking, SearchStats, Strategy,
 };
 use crate::flaws::{Flaw, Resolver};
-use crate::state::PartialPlan;
+use crate::state::{PartialPlan, Prepared};
 
 /// A search node: the resolver that made it from its parent.
 struct Node {
@@ -212,11 +213,13 @@ struct Search<'m> {
 impl<'m> Search<'m> {
     /// The search from φ0; `None` when φ0's constraints are inconsistent.
     fn new(
-        model: &'m Model,
+        prep: &Rc<Prepared<'m>>,
         config: &PlannerConfig,
         (strategy, ranking, order): Member,
     ) -> Result<Option<Search<'m>>, PlanError> {
-        let Some(mut plan) = PartialPlan::new(model, config.controllability)? else {
+        let model = prep.model;
+        let Some(mut plan) = PartialPlan::from_prepared(Rc::clone(prep), config.controllability)?
+        else {
             return Ok(None);
         };
         plan.set_ranking(ranking);
@@ -401,8 +404,9 @@ pub fn plan(
         stats
     };
     let mut searches = Vec::new();
+    let prep = Rc::new(Prepared::new(model)?);
     for member in members(config, !model.problem().tasks.is_empty()) {
-        match Search::new(model, config, member)? {
+        match Search::new(&prep, config, member)? {
             Some(search) => searches.push(search),
             None => {
                 return Ok(Outcome::Unsolvable {

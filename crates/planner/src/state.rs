@@ -542,7 +542,8 @@ struct Level {
 /// per resolver) and restored by [`PartialPlan::undo`].
 #[derive(Debug)]
 pub struct PartialPlan<'m> {
-    pub(crate) prep: Prepared<'m>,
+    /// The preprocessed model, shared by the searches of a portfolio.
+    pub(crate) prep: Rc<Prepared<'m>>,
     pub(crate) controllability: Controllability,
     pub(crate) ranking: crate::Ranking,
     /// Owns the plan's variables and timepoints (the elements live below).
@@ -593,7 +594,15 @@ impl<'m> PartialPlan<'m> {
         model: &'m Model,
         controllability: Controllability,
     ) -> Result<Option<PartialPlan<'m>>, PlanError> {
-        let prep = Prepared::new(model)?;
+        PartialPlan::from_prepared(Rc::new(Prepared::new(model)?), controllability)
+    }
+
+    /// [`new`](Self::new) on a model already preprocessed.
+    pub(crate) fn from_prepared(
+        prep: Rc<Prepared<'m>>,
+        controllability: Controllability,
+    ) -> Result<Option<PartialPlan<'m>>, PlanError> {
+        let model = prep.model;
         let tables = prep.tables.clone();
         let problem = model.problem();
         let stn = Stn::new();
