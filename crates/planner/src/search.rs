@@ -173,16 +173,30 @@ impl FlawOrder {
     };
 }
 
-/// Expansions a best-first search of a portfolio makes in its turn.
-const SLICE: u64 = 64;
+/// The work a best-first search of a portfolio does in its turn, in the
+/// units of [`work`]: about 64 expansions of a small problem's node.
+///
+/// Turns are measured in work, not in expansions: a dive's deep nodes cost
+/// far more than best-first's shallow ones (on handover-flat.2, with turns
+/// of 64 and 16 expansions, the two dives took 91 % of the time, 1 500
+/// expansions each in 10 s against 6 000 for each best-first search). The
+/// network's work follows the time (correlation 0.89 per expansion there,
+/// 0.16–0.20 µs per unit in each of the four searches) and, unlike the
+/// clock, it keeps the searches deterministic.
+const SLICE: u64 = 32_768;
 
-/// Expansions a depth-first search of a portfolio makes in its turn: a
+/// The work a depth-first search of a portfolio does in its turn: a
 /// quarter of [`SLICE`], so that adding the dives to the portfolio slows the
 /// best-first searches by a fifth rather than by half. Measured on the
-/// corpus: the dives solve satellite_ipc8 p01 and p02 and logistics-hier
-/// p04-0, which best-first does not in 10 s, and with equal turns
-/// best-first lost airport p04 (37 s alone) at 60 s.
-const DIVE_SLICE: u64 = 16;
+/// corpus (with turns counted in expansions): the dives solve
+/// satellite_ipc8 p01 and p02 and logistics-hier p04-0, which best-first
+/// does not in 10 s, and with equal turns best-first lost airport p04 (37 s
+/// alone) at 60 s.
+const DIVE_SLICE: u64 = SLICE / 4;
+
+/// The work of one expansion besides its network's (flaws, resolvers,
+/// heuristic), in the units of [`work`].
+const EXPANSION_WORK: u64 = 64;
 
 /// What one expansion step of a [`Search`] found.
 enum Step {
@@ -203,8 +217,12 @@ struct Search<'m> {
     /// `path[k]` is the node of decision level k + 1; node 0 (φ0) is level 0.
     path: Vec<u32>,
     weight: u64,
-    /// Expansions per turn in a portfolio.
+    /// Work per turn in a portfolio.
     slice: u64,
+    /// Nodes it expanded.
+    expansions: u64,
+    /// The work it may have done by the end of its current turn.
+    allowance: u64,
     hierarchical: bool,
     order: FlawOrder,
     controllability: Controllability,
@@ -239,6 +257,8 @@ impl<'m> Search<'m> {
             },
             path: Vec::new(),
             weight: u64::from(config.heuristic_weight),
+            expansions: 0,
+            allowance: 0,
             slice: if strategy == Strategy::DepthFirst {
                 DIVE_SLICE
             } else {
@@ -248,6 +268,12 @@ impl<'m> Search<'m> {
             order,
             controllability: config.controllability,
         }))
+    }
+
+    /// Its work so far: its network's ([`stnu::Stn::work`]) plus
+    /// [`EXPANSION_WORK`] per expansion.
+    fn work(&self) -> u64 {
+        self.plan.stn.work() + EXPANSION_WORK * self.expansions
     }
 
     /// Expands the next open node; on [`Step::Solved`] the plan is the
@@ -267,6 +293,7 @@ impl<'m> Search<'m> {
             return Step::Open;
         }
         stats.nodes_expanded += 1;
+        self.expansions += 1;
         let flaws = plan.flaws();
         *last_flaws = flaws.len() as u64;
         *depth = u64::from(self.nodes[id as usize].depth);
@@ -388,8 +415,8 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
 /// Plans for `model`: refines φ0 until no flaw is left (TemPlan), under the
 /// limits of `config`, calling `progress` every `config.progress_every`
 /// expanded nodes. With [`Strategy::Portfolio`] or [`Ranking::Portfolio`]
-/// the searches of [`members`] run side by side, [`SLICE`] (best-first) or
-/// [`DIVE_SLICE`] (depth-first) expansions each in turn,
+/// the searches of [`members`] run side by side, each in turn for
+/// [`SLICE`] (best-first) or [`DIVE_SLICE`] (depth-first) units of work,
 /// and the first answer wins (any one exhausting its space proves that no
 /// plan exists). `Err` only for models the planner cannot handle.
 pub fn plan(
@@ -416,7 +443,14 @@ pub fn plan(
         }
     }
     let (mut open_flaws, mut depth) = (0, 0);
-    let (mut current, mut left) = (0, searches[0].slice);
+    // A search's turn lasts while its work is under its allowance, which
+    // grows by its slice at each of its turns: a search whose expansion
+    // overran its turn skips turns until the others catch up.
+    for search in &mut searches {
+        search.allowance = search.work();
+    }
+    searches[0].allowance += searches[0].slice;
+    let mut current = 0;
     loop {
         if config.timeout.is_some_and(|t| started.elapsed() >= t)
             || config.max_nodes.is_some_and(|m| stats.nodes_expanded >= m)
@@ -425,11 +459,10 @@ pub fn plan(
                 stats: finish(stats),
             });
         }
-        if left == 0 {
+        while searches[current].work() >= searches[current].allowance {
             current = (current + 1) % searches.len();
-            left = searches[current].slice;
+            searches[current].allowance += searches[current].slice;
         }
-        left -= 1;
         let search = &mut searches[current];
         let before = stats.nodes_expanded;
         let step = search.step(&mut stats, &mut open_flaws, &mut depth);

@@ -84,11 +84,12 @@ fn the_strategy_portfolio_solves_what_the_dives_solve() {
     let dive = nodes_with(&logistics, Strategy::DepthFirst, Ranking::HAdd, 1_000);
     assert!(dive.is_some());
     assert!(nodes_with(&logistics, Strategy::BestFirst, Ranking::Portfolio, 10_000).is_none());
-    // Of the four searches, the h_add dive makes 16 expansions in every 208
-    // (the others are best-first): the portfolio needs about thirteen times
-    // its nodes.
-    let portfolio = nodes_with(&logistics, Strategy::Portfolio, Ranking::Portfolio, 4_000);
-    assert!(portfolio.is_some_and(|n| n <= 14 * dive.unwrap_or(0)));
+    // Of the four searches, the h_add dive does a quarter of each
+    // best-first search's work per round, and its deep nodes cost more
+    // than their shallow ones: the portfolio needs about 22 times its nodes
+    // (4 794 against 215, measured in release).
+    let portfolio = nodes_with(&logistics, Strategy::Portfolio, Ranking::Portfolio, 6_000);
+    assert!(portfolio.is_some_and(|n| n <= 25 * dive.unwrap_or(0)));
 }
 
 /// Whether the default portfolio solves the corpus problem within `budget`
@@ -116,10 +117,12 @@ fn the_portfolio_of_a_flat_problem_has_a_dive_that_does_not_defer_threats() {
     // satellite_ipc4_timewindows p04: the dive that separates threats on
     // unbound arguments at once solves it in about 200 nodes; the searches
     // that defer them do not within 50 000 (measured in release, 8 s each).
+    // The portfolio, where best-first does most expansions, solves it in
+    // 5 421.
     assert!(portfolio_solves(
         "satellite_ipc4_timewindows",
         "satellite_ipc4_timewindows.dom.anml",
         "satellite_ipc4_timewindows.p04_pfile4.pb.anml",
-        3_000
+        8_000
     ));
 }

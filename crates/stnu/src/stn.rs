@@ -110,6 +110,8 @@ struct Scratch {
     generation: u32,
     heap: BinaryHeap<Reverse<(i64, u32)>>,
     touched: Vec<u32>,
+    /// Heap entries popped by every run so far.
+    pops: u64,
 }
 
 const NO_EDGE: u32 = u32::MAX;
@@ -190,6 +192,13 @@ impl Stn {
         stn.from_origin[0] = 0;
         stn.to_origin[0] = 0;
         stn
+    }
+
+    /// The entries popped from the priority queue by every Dijkstra run of
+    /// this network so far (propagation and queries): a deterministic
+    /// measure of the work it did.
+    pub fn work(&self) -> u64 {
+        self.scratch.pops
     }
 
     /// The origin, the timepoint that earliest/latest times are relative to.
@@ -341,6 +350,7 @@ impl Stn {
         sc.set(t, delta0, e);
         sc.heap.push(Reverse((delta0, t)));
         while let Some(Reverse((d, x))) = sc.heap.pop() {
+            sc.pops += 1;
             if d != sc.get(x, 0) || !sc.settle(x) {
                 continue;
             }
@@ -399,6 +409,7 @@ impl Stn {
         sc.set(t, cand, e);
         sc.heap.push(Reverse((cand - p[t as usize], t)));
         while let Some(Reverse((key, x))) = sc.heap.pop() {
+            sc.pops += 1;
             let d = sc.get(x, INF);
             if key != d - p[x as usize] || !sc.settle(x) {
                 continue;
@@ -440,6 +451,7 @@ impl Stn {
         sc.set(s, cand, e);
         sc.heap.push(Reverse((cand + p[s as usize], s)));
         while let Some(Reverse((key, x))) = sc.heap.pop() {
+            sc.pops += 1;
             let d = sc.get(x, INF);
             if key != d + p[x as usize] || !sc.settle(x) {
                 continue;
@@ -582,6 +594,7 @@ impl Stn {
         sc.set(from.0, 0, NO_EDGE);
         sc.heap.push(Reverse((-p[from.index()], from.0)));
         while let Some(Reverse((key, x))) = sc.heap.pop() {
+            sc.pops += 1;
             if limit.is_some_and(|l| key > l) {
                 return None;
             }

@@ -56,6 +56,7 @@ fn run(ops: &[Op]) -> Result<(), TestCaseError> {
     }
     *model.timepoints.last_mut().expect("base") = 4;
     for op in ops {
+        let work = stn.work();
         match *op {
             Op::AddTimepoint => {
                 let t = stn.add_timepoint();
@@ -118,6 +119,8 @@ fn run(ops: &[Op]) -> Result<(), TestCaseError> {
                 }
             }
         }
+        // The work counter only grows: undoing a level keeps it.
+        prop_assert!(stn.work() >= work);
         compare(&mut stn, &model)?;
     }
     Ok(())
@@ -201,6 +204,25 @@ fn rejected_constraint_leaves_the_network_unchanged() {
     }
     assert_eq!(stn.num_constraints(), 2);
     assert_eq!((stn.earliest(b), stn.latest(b)), (Some(5), Some(15)));
+}
+
+#[test]
+fn work_counts_the_searches_of_a_query_not_its_fast_paths() {
+    let mut stn = Stn::new();
+    let a = stn.add_timepoint();
+    let b = stn.add_timepoint();
+    stn.add_constraint(stn.origin(), a, Interval::new(0, 10))
+        .unwrap();
+    stn.add_constraint(stn.origin(), b, Interval::new(0, 10))
+        .unwrap();
+    stn.add_constraint(a, b, Interval::new(0, 3)).unwrap();
+    let before = stn.work();
+    // b − a ≤ 20 follows from the origin's bounds: no search.
+    assert!(stn.within(a, b, 20));
+    assert_eq!(stn.work(), before);
+    // b − a ≤ 3 needs the path a → b: a search.
+    assert!(stn.within(a, b, 3));
+    assert!(stn.work() > before);
 }
 
 #[test]
