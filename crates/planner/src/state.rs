@@ -1204,6 +1204,19 @@ impl<'m> PartialPlan<'m> {
     ) -> Result<(), Dead> {
         let first = self.assertions.len();
         self.instantiate(template, None, None, None)?;
+        // A new supporter really changes the value: one whose supporting
+        // change is `x == v :-> v` could be left out of any plan that has
+        // it, with the supporter of its own condition persisting instead
+        // (the change held `x` over its interval, so nothing else changed
+        // it there); its other changes that support something are real
+        // ones, through which it is inserted. Without this a dive inserts
+        // `navigate(r, w, w)` forever on docks-flat.
+        let c = &self.assertions[first + change].assertion;
+        if c.is_change()
+            && let Some(from) = c.start_value()
+        {
+            self.add_constraint(&Constraint::Neq(from, c.end_value()))?;
+        }
         self.link(first + change, supported)
     }
 

@@ -3,8 +3,8 @@
 //! a new parent (or none possible), a subtask placed outside its action's
 //! interval, conditions that wait for open tasks only while those may
 //! support them in time, required concurrency (an effect that needs a
-//! condition coming after it), and tasks of φ0 with fixed intervals, which
-//! end within the plan.
+//! condition coming after it), tasks of φ0 with fixed intervals, which end
+//! within the plan, and new supporters, which change the value they give.
 
 mod common;
 
@@ -312,4 +312,52 @@ fn fixed_tasks_of_the_problem_end_within_the_plan() {
         plan.problem.timepoints[m.problem().end.index()] >= 25,
         "{plan:#?}"
     );
+}
+
+/// `navigate` may name the same road twice: such an instance only holds
+/// `loc(r)` where it is.
+const SELF_CHANGE: &str = "
+type Road;
+type Robot with { fluent Road loc; };
+instance Road w, v;
+instance Robot r;
+action navigate(Robot r, Road a, Road b) {
+  duration := 1;
+  [all] r.loc == a :-> b;
+};
+[start] r.loc := w;
+[end] r.loc == w;
+";
+
+/// The goal's candidate new supporter, applied: `None` when it fails.
+fn insert_supporter(m: &Model) -> Option<planner::PartialPlan<'_>> {
+    let mut pp = planner::PartialPlan::new(m, planner::Controllability::None)
+        .unwrap()
+        .unwrap();
+    let goal = pp
+        .flaws()
+        .into_iter()
+        .find(|f| matches!(f, planner::Flaw::UnsupportedAssertion(_)))
+        .expect("the goal is open");
+    let insert = pp
+        .resolvers(&goal)
+        .into_iter()
+        .find(|r| matches!(r, planner::Resolver::InsertAction { .. }))
+        .expect("a new navigate is a candidate");
+    pp.apply(&insert).then_some(pp)
+}
+
+#[test]
+fn a_new_supporter_changes_the_value_it_gives() {
+    // With two roads the new navigate comes from the other one.
+    let m = model(SELF_CHANGE);
+    let pp = insert_supporter(&m).expect("navigate(r, v, w) supports the goal");
+    let from = pp.instances()[0].renaming.variables[1];
+    assert_eq!(
+        pp.domain(from),
+        vec![chronicle::Value::Object(m.object_by_name("v").unwrap())]
+    );
+    // With one road, navigate(r, w, w) would change nothing: not inserted.
+    let m = model(&SELF_CHANGE.replace("instance Road w, v;", "instance Road w;"));
+    assert!(insert_supporter(&m).is_none());
 }
