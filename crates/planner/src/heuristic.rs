@@ -216,27 +216,36 @@ fn ground_chronicle(
             })
         })
         .collect();
-    let options_at = |k: usize, vals: &[u32]| -> Vec<u32> {
-        match defined_by[k] {
-            Some(Constraint::Table { constant, args, .. }) => {
-                let args: Option<Vec<chronicle::Value>> = args
-                    .iter()
-                    .map(|&a| match a {
-                        Term::Var(v) => Some(values.value(vals[v.index()])),
-                        Term::Value(x) => Some(x),
-                    })
-                    .collect();
-                args.and_then(|args| model.constant(*constant).value(&args))
-                    .and_then(|v| values.universe.index(v))
-                    .filter(|&x| domains[k].contains(x))
-                    .into_iter()
-                    .collect()
-            }
-            _ => domains[k].iter().collect(),
-        }
+    // The table's value at the current values of the earlier variables,
+    // if the table has one in the variable's domain.
+    let table_value = |k: usize, c: &Constraint, vals: &[u32]| -> Vec<u32> {
+        let Constraint::Table { constant, args, .. } = c else {
+            return Vec::new();
+        };
+        let args: Vec<chronicle::Value> = args
+            .iter()
+            .map(|&a| match a {
+                Term::Var(v) => values.value(vals[v.index()]),
+                Term::Value(x) => x,
+            })
+            .collect();
+        model
+            .constant(*constant)
+            .value(&args)
+            .and_then(|v| values.universe.index(v))
+            .filter(|&x| domains[k].contains(x))
+            .into_iter()
+            .collect()
     };
     let mut vals = vec![0u32; n];
-    let mut options: Vec<Vec<u32>> = vec![Vec::new(); n];
+    // The values to try at each level; a defined variable's are set when
+    // its level is entered.
+    let mut options: Vec<Vec<u32>> = domains.iter().map(|d| d.iter().collect()).collect();
+    let enter = |k: usize, vals: &[u32], options: &mut Vec<Vec<u32>>| {
+        if let Some(c) = defined_by[k] {
+            options[k] = table_value(k, c, vals);
+        }
+    };
     // Iterative depth-first enumeration.
     let mut pos = vec![0usize; n];
     let mut k = 0usize;
@@ -248,7 +257,7 @@ fn ground_chronicle(
         each(&vals);
         return true;
     }
-    options[0] = options_at(0, &vals);
+    enter(0, &vals, &mut options);
     loop {
         if pos[k] < options[k].len() {
             if budget.tries == 0 {
@@ -267,7 +276,7 @@ fn ground_chronicle(
                 } else {
                     k += 1;
                     pos[k] = 0;
-                    options[k] = options_at(k, &vals);
+                    enter(k, &vals, &mut options);
                 }
             }
         } else if k == 0 {

@@ -35,7 +35,10 @@
 //!   change, or the start of an a-priori persistence) is available no later
 //!   than the supported assertion's start, and a persistence carries it in
 //!   between (in S_T, so that threats to it are seen). Supporters are
-//!   changes and a-priori assertions, never other persistences.
+//!   changes and a-priori assertions, never other persistences. A new
+//!   action inserted as a supporter really changes the value (`a ≠ b` for
+//!   its change `x == a :-> b`): one that keeps it could be left out of any
+//!   plan, the supporter of its own condition persisting instead.
 //! - **Threats.** A pair of assertions is a conflict unless one of its
 //!   separation disjuncts ([`chronicle::separation_constraints`]) is
 //!   entailed; "before" and "meets with the same value" merge into "no later
@@ -61,7 +64,9 @@
 //!   Unbound variables are flaws only at the end (forward checking).
 //! - **Reachability**: the primitive templates are grounded over their typed
 //!   variables (filtered by their binding and table constraints, capped at
-//!   200 000 ground actions, beyond which it is skipped); relaxed reachability
+//!   200 000 ground actions and 20 million values tried, beyond which it is
+//!   skipped; a variable a table defines from earlier ones, such as a
+//!   duration `slew_time(a, b)`, is read from the table); relaxed reachability
 //!   from φ0 gives h_add costs. It prunes the parameters of every primitive
 //!   instance to its reachable groundings (a table constraint) and prunes a
 //!   partial plan with an open goal no reachable fluent matches. The
@@ -72,8 +77,10 @@
 //!   different problems of FAPE's corpus, and so do best-first search and
 //!   depth-first dives. By default ([`Strategy::Portfolio`],
 //!   [`Ranking::Portfolio`]) the four combinations search side by side,
-//!   interleaved (the dives get a quarter of a best-first search's turn),
-//!   and the first answer wins; best-first keeps it complete.
+//!   interleaved in turns of work (the STN's shortest-path work, so that a
+//!   dive's costly deep nodes do not crowd out best-first; the dives get a
+//!   quarter of a best-first search's turn), and the first answer wins;
+//!   best-first keeps it complete.
 //! - **Motivated actions** may be inserted as supporters; each is then an
 //!   unmotivated action that an open task, or a new parent (a method or
 //!   action with a subtask of its task), takes. When φ0 has tasks these

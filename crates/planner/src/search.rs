@@ -174,7 +174,7 @@ impl FlawOrder {
 }
 
 /// The work a best-first search of a portfolio does in its turn, in the
-/// units of [`work`]: about 64 expansions of a small problem's node.
+/// units of [`Search::work`]: about 64 expansions of a small problem's node.
 ///
 /// Turns are measured in work, not in expansions: a dive's deep nodes cost
 /// far more than best-first's shallow ones (on handover-flat.2, with turns
@@ -195,7 +195,7 @@ const SLICE: u64 = 32_768;
 const DIVE_SLICE: u64 = SLICE / 4;
 
 /// The work of one expansion besides its network's (flaws, resolvers,
-/// heuristic), in the units of [`work`].
+/// heuristic), in the units of [`Search::work`].
 const EXPANSION_WORK: u64 = 64;
 
 /// What one expansion step of a [`Search`] found.

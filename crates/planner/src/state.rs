@@ -235,14 +235,23 @@ fn chronicle_ints(ch: &Chronicle, ints: &mut Vec<i64>) {
     }
     ints.extend(found);
     for v in &ch.variables {
-        if let chronicle::ValueType::Integer {
+        ints.extend(small_range(&v.value_type).into_iter().flatten());
+    }
+}
+
+/// A bounded integer type of at most this many values brings all of them
+/// into the value universe.
+const SMALL_INTEGER_RANGE: i64 = 4096;
+
+/// The values of `t` when it is a bounded integer type of at most
+/// [`SMALL_INTEGER_RANGE`] values.
+fn small_range(t: &chronicle::ValueType) -> Option<std::ops::RangeInclusive<i64>> {
+    match *t {
+        chronicle::ValueType::Integer {
             min: Some(lo),
             max: Some(hi),
-        } = v.value_type
-            && hi.saturating_sub(lo) < 4096
-        {
-            ints.extend(lo..=hi);
-        }
+        } if hi.saturating_sub(lo) < SMALL_INTEGER_RANGE => Some(lo..=hi),
+        _ => None,
     }
 }
 
@@ -277,14 +286,7 @@ impl<'m> Prepared<'m> {
         }
         chronicle_ints(model.problem(), &mut ints);
         for sv in model.state_variables() {
-            if let chronicle::ValueType::Integer {
-                min: Some(lo),
-                max: Some(hi),
-            } = sv.value_type
-                && hi.saturating_sub(lo) < 4096
-            {
-                ints.extend(lo..=hi);
-            }
+            ints.extend(small_range(&sv.value_type).into_iter().flatten());
         }
         let values = Values::new(model, ints)?;
         let mut tables = Vec::new();
@@ -1204,13 +1206,12 @@ impl<'m> PartialPlan<'m> {
     ) -> Result<(), Dead> {
         let first = self.assertions.len();
         self.instantiate(template, None, None, None)?;
-        // A new supporter really changes the value: one whose supporting
+        // A new supporter really changes the value. One whose supporting
         // change is `x == v :-> v` could be left out of any plan that has
-        // it, with the supporter of its own condition persisting instead
-        // (the change held `x` over its interval, so nothing else changed
-        // it there); its other changes that support something are real
-        // ones, through which it is inserted. Without this a dive inserts
-        // `navigate(r, w, w)` forever on docks-flat.
+        // it: the supporter of its own condition persists instead (the
+        // change held `x` over its interval, so nothing else changed it
+        // there), and a plan that needs its other changes inserts it
+        // through one of those.
         let c = &self.assertions[first + change].assertion;
         if c.is_change()
             && let Some(from) = c.start_value()
