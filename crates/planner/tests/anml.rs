@@ -26,6 +26,19 @@ fn model(text: &str) -> Model {
     lowered.model.expect("a model")
 }
 
+/// φ0's partial plan (controllability ignored) and its open goal.
+fn open_goal(m: &Model) -> (planner::PartialPlan<'_>, planner::Flaw) {
+    let mut pp = planner::PartialPlan::new(m, planner::Controllability::None)
+        .unwrap()
+        .unwrap();
+    let goal = pp
+        .flaws()
+        .into_iter()
+        .find(|f| matches!(f, planner::Flaw::UnsupportedAssertion(_)))
+        .expect("the goal is open");
+    (pp, goal)
+}
+
 fn config() -> PlannerConfig {
     PlannerConfig {
         max_nodes: Some(20_000),
@@ -97,14 +110,7 @@ fn a_motivated_supporter_no_task_can_bring_in_is_not_inserted() {
     // resolver and φ0 alone proves it.
     let text = MOTIVATED.replace("action job(Item i) {", "action job(Item i) {\n  motivated;");
     let m = model(&text);
-    let mut pp = planner::PartialPlan::new(&m, planner::Controllability::None)
-        .unwrap()
-        .unwrap();
-    let goal = pp
-        .flaws()
-        .into_iter()
-        .find(|f| matches!(f, planner::Flaw::UnsupportedAssertion(_)))
-        .expect("the goal is open");
+    let (mut pp, goal) = open_goal(&m);
     assert_eq!(pp.resolvers(&goal), vec![]);
     let outcome = planner::plan(&m, &config(), &mut |_| {}).unwrap();
     assert!(matches!(outcome, Outcome::Unsolvable { .. }), "{outcome:?}");
@@ -331,14 +337,7 @@ action navigate(Robot r, Road a, Road b) {
 
 /// The goal's candidate new supporter, applied: `None` when it fails.
 fn insert_supporter(m: &Model) -> Option<planner::PartialPlan<'_>> {
-    let mut pp = planner::PartialPlan::new(m, planner::Controllability::None)
-        .unwrap()
-        .unwrap();
-    let goal = pp
-        .flaws()
-        .into_iter()
-        .find(|f| matches!(f, planner::Flaw::UnsupportedAssertion(_)))
-        .expect("the goal is open");
+    let (mut pp, goal) = open_goal(m);
     let insert = pp
         .resolvers(&goal)
         .into_iter()
