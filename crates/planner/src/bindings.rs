@@ -15,7 +15,8 @@ pub(crate) struct Universe {
     ints: Vec<i64>,
 }
 
-/// The greatest number of integers a bounded integer type may bring.
+/// The most distinct integers the value universe may hold (those of the
+/// model and of its small bounded integer types together).
 const MAX_INTEGERS: usize = 1 << 16;
 
 impl Universe {
