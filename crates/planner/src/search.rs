@@ -88,10 +88,21 @@ fn goto(
 
 /// Which flaw to resolve: the first dead end or single-resolver flaw (in the
 /// order of [`PartialPlan::flaws`]: threats first), else a threat between
-/// assertions on one ground state variable, else the fewest resolvers, and
-/// only then a threat that exists for some values of the assertions'
-/// arguments only. Stopping at the first single-resolver flaw measured 32%
-/// faster on the dock-worker-robots problem than scanning every flaw.
+/// assertions on one ground state variable, else the unrefined task that
+/// may start first (FAPE's hierarchical-first order), else the fewest
+/// resolvers, and only then a threat that exists for some values of the
+/// assertions' arguments only. Stopping at the first single-resolver flaw
+/// measured 32% faster on the dock-worker-robots problem than scanning
+/// every flaw.
+///
+/// Refining tasks in the order of their earliest start, before open goals,
+/// refines a plan front to back: the supporters a goal may get from the
+/// tasks before it are in the plan by the time the goal is listed (see
+/// [`Flaw::UnsupportedAssertion`]). Measured on the 141 problems at 20 s
+/// against ranking tasks with the goals by resolver count: 85 solved
+/// instead of 80, none lost (dwr.5 in 2.7 s, docks-hier-pers.2 in 0.08 s,
+/// handover-hier.3 in 0.9 s, handover-flat.2 in 16.7 s, satellite_ipc8-hier
+/// p01 in 4.9 s), 79 s instead of 90 s in all on the 80 both solve.
 ///
 /// Deferring the threats of unbound arguments (least commitment: each would
 /// otherwise be separated by a guess, most often `x ≠ y`, long before the
@@ -109,7 +120,7 @@ fn select(
     hierarchical: bool,
     order: FlawOrder,
 ) -> (Flaw, Vec<Resolver>) {
-    let mut best: Option<((u8, usize), Flaw, Vec<Resolver>)> = None;
+    let mut best: Option<(SelectionKey, Flaw, Vec<Resolver>)> = None;
     let deferred = |plan: &PartialPlan<'_>, f: &Flaw| match f {
         Flaw::ConflictingAssertions(i, j) if order.defer_threats => {
             (!plan.same_state_variable(*i, *j)).then_some((*i, *j))
@@ -134,14 +145,15 @@ fn select(
             .iter()
             .filter(|r| !(hierarchical && plan.inserts_motivated(r)))
             .count();
-        let class = match f {
-            _ if n <= 1 => 0,
-            _ if deferred(plan, f).is_some() => 4,
-            Flaw::ConflictingAssertions(..) => 1,
-            Flaw::UnsupportedAssertion(_) if order.goals_first => 2,
-            _ => 3,
+        let (class, start) = match f {
+            _ if n <= 1 => (0, 0),
+            _ if deferred(plan, f).is_some() => (5, 0),
+            Flaw::ConflictingAssertions(..) => (1, 0),
+            Flaw::UnsupportedAssertion(_) if order.goals_first => (2, 0),
+            Flaw::UnrefinedTask(t) => (3, plan.earliest_start(*t)),
+            _ => (4, 0),
         };
-        let key = (class, n);
+        let key = (class, start, n);
         let forced = n <= 1;
         if best.as_ref().is_none_or(|(k, _, _)| key < *k) {
             best = Some((key, f.clone(), rs));
@@ -153,6 +165,11 @@ fn select(
     let (_, f, rs) = best.expect("select is called with at least one flaw");
     (f, rs)
 }
+
+/// How [`select`] ranks a flaw, least first: its class (forced, threat,
+/// goal when goals come first, task, other, deferred threat), the earliest
+/// start of a task, the number of resolvers.
+type SelectionKey = (u8, i64, usize);
 
 /// How [`select`] departs from its default order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -490,5 +507,56 @@ pub fn plan(
                 return Ok(Outcome::Solved(Box::new(search.plan.to_plan(stats))));
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two tasks of φ0: `visit`, listed first, has two methods and may
+    /// start at 20; `tour` has three and may start at 0.
+    const TWO_TASKS: &str = "
+type Room;
+instance Room r0, r1, r2;
+fluent Room loc;
+action move(Room a, Room b) { duration := 3; [all] loc == a :-> b; };
+action visit(Room target) {
+  :decomposition { [all] loc == target; };
+  :decomposition { constant Room from; [all] move(from, target); };
+};
+action tour(Room target) {
+  :decomposition { [all] loc == target; };
+  :decomposition { [all] move(r0, target); };
+  :decomposition { [all] move(r2, target); };
+};
+[start] loc := r0;
+[20, 30] visit(r2);
+[0, 10] tour(r1);
+";
+
+    fn model(text: &str) -> Model {
+        let mut sources = anml_parser::Sources::new();
+        let id = sources.add("two-tasks.anml", text);
+        chronicle::parse_and_lower(&sources, &[id])
+            .model
+            .expect("a model")
+    }
+
+    #[test]
+    fn the_task_that_may_start_first_is_refined_first() {
+        let m = model(TWO_TASKS);
+        let mut plan = PartialPlan::new(&m, Controllability::None)
+            .unwrap()
+            .unwrap();
+        let flaws = plan.flaws();
+        assert_eq!(flaws, vec![Flaw::UnrefinedTask(0), Flaw::UnrefinedTask(1)]);
+        assert_eq!(plan.earliest_start(0), 20);
+        assert_eq!(plan.earliest_start(1), 0);
+        assert_eq!(plan.resolvers(&flaws[0]).len(), 2);
+        // `tour` has more resolvers but may start first.
+        let (flaw, resolvers) = select(&mut plan, &flaws, true, FlawOrder::DEFAULT);
+        assert_eq!(flaw, Flaw::UnrefinedTask(1));
+        assert_eq!(resolvers.len(), 3);
     }
 }

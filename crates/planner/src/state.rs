@@ -785,6 +785,14 @@ impl<'m> PartialPlan<'m> {
         )
     }
 
+    /// The earliest time at which task `t` may start (`i64::MIN` when
+    /// nothing bounds it from below).
+    pub(crate) fn earliest_start(&self, t: usize) -> i64 {
+        self.window(Time::at(self.tasks[t].task.start))
+            .0
+            .unwrap_or(i64::MIN)
+    }
+
     /// Opens a decision level.
     pub(crate) fn push(&mut self) {
         self.levels.push(Level {
