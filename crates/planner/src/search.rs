@@ -100,9 +100,9 @@ fn goto(
 /// tasks before it are in the plan by the time the goal is listed (see
 /// [`Flaw::UnsupportedAssertion`]). Measured on the 141 problems at 20 s
 /// against ranking tasks with the goals by resolver count: 85 solved
-/// instead of 80, none lost (dwr.5 in 2.7 s, docks-hier-pers.2 in 0.08 s,
-/// handover-hier.3 in 0.9 s, handover-flat.2 in 16.7 s, satellite_ipc8-hier
-/// p01 in 4.9 s), 79 s instead of 90 s in all on the 80 both solve.
+/// instead of 80, none lost (dwr.5 in 2.5 s, docks-hier-pers.2 in 0.08 s,
+/// handover-hier.3 in 0.9 s, handover-flat.2 in 18.1 s, satellite_ipc8-hier
+/// p01 in 6.2 s), 74 s instead of 90 s in all on the 80 both solve.
 ///
 /// Deferring the threats of unbound arguments (least commitment: each would
 /// otherwise be separated by a guess, most often `x ≠ y`, long before the
@@ -432,10 +432,12 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
 /// Plans for `model`: refines φ0 until no flaw is left (TemPlan), under the
 /// limits of `config`, calling `progress` every `config.progress_every`
 /// expanded nodes. With [`Strategy::Portfolio`] or [`Ranking::Portfolio`]
-/// the searches of [`members`] run side by side, each in turn for
-/// [`SLICE`] (best-first) or [`DIVE_SLICE`] (depth-first) units of work,
-/// and the first answer wins (any one exhausting its space proves that no
-/// plan exists). `Err` only for models the planner cannot handle.
+/// the searches of the portfolio (one per strategy and ranking, the
+/// open-flaws dive replaced as [`Strategy::Portfolio`] says) run side by
+/// side, taking turns of equal work (a dive's a quarter of a best-first
+/// search's), and the first answer wins (any one exhausting its space
+/// proves that no plan exists). `Err` only for models the planner cannot
+/// handle.
 pub fn plan(
     model: &Model,
     config: &PlannerConfig,
