@@ -434,8 +434,8 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
 /// expanded nodes. With [`Strategy::Portfolio`] or [`Ranking::Portfolio`]
 /// the searches of the portfolio (one per strategy and ranking, the
 /// open-flaws dive replaced as [`Strategy::Portfolio`] says) run side by
-/// side, taking turns of equal work (a dive's a quarter of a best-first
-/// search's), and the first answer wins (any one exhausting its space
+/// side, taking turns of equal work (a dive's turn is a quarter of a
+/// best-first search's), and the first answer wins (any one exhausting its space
 /// proves that no plan exists). `Err` only for models the planner cannot
 /// handle.
 pub fn plan(
