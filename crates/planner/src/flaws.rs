@@ -14,10 +14,12 @@ use crate::state::{PartialPlan, Separations, Template};
 pub enum Flaw {
     /// Task `PartialPlan::tasks()[i]` is not refined.
     UnrefinedTask(usize),
-    /// Assertion `PartialPlan::assertions()[i]` needs a causal support
-    /// (listed once no unrefined task may change its state variable: until
-    /// then its supporter may come from a refinement, so choosing one would
-    /// lose plans).
+    /// Assertion `PartialPlan::assertions()[i]` needs a causal support. By
+    /// default it is listed only once no unrefined task may change its state
+    /// variable in time: until then its supporter may come from a
+    /// refinement, which linking it now would reach only through an
+    /// inserted action motivated later
+    /// ([`PartialPlan::set_goals_wait`]).
     UnsupportedAssertion(usize),
     /// Two assertions may conflict in some ground instance of the plan.
     ConflictingAssertions(usize, usize),
@@ -123,10 +125,11 @@ impl PartialPlan<'_> {
                 continue;
             }
             let (sv, needed_at) = (self.symbol(i).index(), a.assertion.start);
-            let waits = open_tasks.iter().any(|&(start, task)| {
-                self.prep.task_change_delays[task][sv]
-                    .is_some_and(|delay| self.may_follow_by(start, needed_at, delay))
-            });
+            let waits = self.goals_wait
+                && open_tasks.iter().any(|&(start, task)| {
+                    self.prep.task_change_delays[task][sv]
+                        .is_some_and(|delay| self.may_follow_by(start, needed_at, delay))
+                });
             if !waits {
                 flaws.push(Flaw::UnsupportedAssertion(i));
             }

@@ -181,12 +181,16 @@ struct FlawOrder {
     /// Threats that exist only for some values of their arguments wait
     /// (the default); `false` ranks them with the other threats.
     defer_threats: bool,
+    /// Open goals wait for the unrefined tasks that may support them (the
+    /// default, [`PartialPlan::set_goals_wait`]).
+    goals_wait: bool,
 }
 
 impl FlawOrder {
     const DEFAULT: FlawOrder = FlawOrder {
         goals_first: false,
         defer_threats: true,
+        goals_wait: true,
     };
 }
 
@@ -258,6 +262,7 @@ impl<'m> Search<'m> {
             return Ok(None);
         };
         plan.set_ranking(ranking);
+        plan.set_goals_wait(order.goals_wait);
         Ok(Some(Search {
             plan,
             nodes: vec![Node {
@@ -385,7 +390,15 @@ type Member = (Strategy, Ranking, FlawOrder);
 ///   instead of 9 s, but race move_obj1/1b and handover-hier.2, which the
 ///   usual order solves, lost. The h_add best-first search alone, goals
 ///   first, solves p1-2-8 in 1 430 nodes (0.45 s); no dive solved p1-2-8,
-///   move_obj1/1b or handover-hier.2 in 10 s.
+///   move_obj1/1b or handover-hier.2 in 10 s. A fifth search is the same
+///   with goals that do not wait for the tasks that may support them: a
+///   recursive method's condition then binds its variables before the
+///   recursion goes on (blocks_ipc2-full-hier's `uncover`, whose condition
+///   `[start] on(onA) == a` picks the block to remove). Measured on the 141
+///   problems at 20 s: 87 solved instead of 85, none lost (blocks
+///   full-hier p04-1 in 11.5 s, p05-1 in 14.6 s, which FAPE solves in about
+///   2 s); the 85 both solve took 116 s in all instead of 102 s. With
+///   goals not waiting in the fourth search instead, hiking p1-2-8 is lost.
 /// - without one, by an h_add dive that does not defer threats, which
 ///   solves satellite_ipc4_timewindows p04 in 208 nodes (0.12 s) where
 ///   every search that defers them fails in 8 s.
@@ -406,25 +419,30 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
         .collect();
     if config.strategy == Strategy::Portfolio && config.ranking == Ranking::Portfolio {
         members.pop();
-        members.push(if hierarchical {
-            (
+        if hierarchical {
+            let goals_first = FlawOrder {
+                goals_first: true,
+                ..FlawOrder::DEFAULT
+            };
+            members.push((Strategy::BestFirst, Ranking::HAdd, goals_first));
+            members.push((
                 Strategy::BestFirst,
                 Ranking::HAdd,
                 FlawOrder {
-                    goals_first: true,
-                    ..FlawOrder::DEFAULT
+                    goals_wait: false,
+                    ..goals_first
                 },
-            )
+            ));
         } else {
-            (
+            members.push((
                 Strategy::DepthFirst,
                 Ranking::HAdd,
                 FlawOrder {
                     defer_threats: false,
                     ..FlawOrder::DEFAULT
                 },
-            )
-        });
+            ));
+        }
     }
     members
 }

@@ -548,6 +548,11 @@ pub struct PartialPlan<'m> {
     pub(crate) prep: Rc<Prepared<'m>>,
     pub(crate) controllability: Controllability,
     pub(crate) ranking: crate::Ranking,
+    /// Whether an open goal waits while an unrefined task may still change
+    /// its state variable in time (see [`Flaw::UnsupportedAssertion`]).
+    ///
+    /// [`Flaw::UnsupportedAssertion`]: crate::Flaw::UnsupportedAssertion
+    pub(crate) goals_wait: bool,
     /// Owns the plan's variables and timepoints (the elements live below).
     pub(crate) chronicle: Chronicle,
     pub(crate) bindings: Bindings,
@@ -613,6 +618,7 @@ impl<'m> PartialPlan<'m> {
             prep,
             controllability,
             ranking: crate::Ranking::OpenFlaws,
+            goals_wait: true,
             chronicle: Chronicle::new(),
             bindings: Bindings::new(tables),
             stn_of: Vec::new(),
@@ -760,6 +766,12 @@ impl<'m> PartialPlan<'m> {
     /// Sets the heuristic [`heuristic`](Self::heuristic) computes.
     pub fn set_ranking(&mut self, ranking: crate::Ranking) {
         self.ranking = ranking;
+    }
+
+    /// Whether open goals wait for the unrefined tasks that may support them
+    /// (the default) or are listed as soon as they are open.
+    pub fn set_goals_wait(&mut self, wait: bool) {
+        self.goals_wait = wait;
     }
 
     /// Number of open decision levels (the node's depth).

@@ -216,6 +216,30 @@ fn a_condition_an_open_task_may_still_support_waits() {
     assert_eq!(moves, 5);
 }
 
+#[test]
+fn with_goals_not_waiting_a_condition_an_open_task_may_support_is_a_flaw() {
+    use planner::{Controllability, Flaw, PartialPlan};
+    // The plan of the test above, in the flaw order of the portfolio's
+    // member whose goals do not wait: both conditions are flaws at once.
+    let text = CORRIDOR.replace(
+        "[start] loc == here;",
+        "[start] loc == here;\n    [end] loc == target;",
+    );
+    let m = model(&text);
+    let mut pp = PartialPlan::new(&m, Controllability::None)
+        .unwrap()
+        .unwrap();
+    pp.set_goals_wait(false);
+    let recurse = pp.resolvers(&Flaw::UnrefinedTask(0))[1].clone();
+    assert!(pp.apply(&recurse));
+    let open = pp
+        .flaws()
+        .into_iter()
+        .filter(|f| matches!(f, Flaw::UnsupportedAssertion(_)))
+        .count();
+    assert_eq!(open, 2);
+}
+
 /// A visa obtained before the trip: `getVisa` has no annotation, so only
 /// `end(getVisa) < start` places it, before the action.
 const BEFORE: &str = "

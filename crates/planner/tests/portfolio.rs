@@ -84,12 +84,12 @@ fn the_strategy_portfolio_solves_what_the_dives_solve() {
     let dive = nodes_with(&logistics, Strategy::DepthFirst, Ranking::HAdd, 1_000);
     assert!(dive.is_some());
     assert!(nodes_with(&logistics, Strategy::BestFirst, Ranking::Portfolio, 10_000).is_none());
-    // Of the four searches, the h_add dive does a quarter of each
+    // Of the five searches, the h_add dive does a quarter of each
     // best-first search's work per round, and its deep nodes cost more
-    // than their shallow ones: the portfolio needs about 32 times its nodes
-    // (6 624 against 210, measured in release).
-    let portfolio = nodes_with(&logistics, Strategy::Portfolio, Ranking::Portfolio, 8_000);
-    assert!(portfolio.is_some_and(|n| n <= 35 * dive.unwrap_or(0)));
+    // than their shallow ones: the portfolio needs about 44 times its nodes
+    // (9 232 against 210, measured in release).
+    let portfolio = nodes_with(&logistics, Strategy::Portfolio, Ranking::Portfolio, 10_000);
+    assert!(portfolio.is_some_and(|n| n <= 48 * dive.unwrap_or(0)));
 }
 
 /// Whether the default portfolio solves the corpus problem within `budget`
@@ -102,14 +102,15 @@ fn portfolio_solves(folder: &str, domain: &str, problem: &str, budget: u64) -> b
 #[test]
 fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
     // hiking_ipc8-hier p1-2-8: the portfolio, whose fourth search selects
-    // open goals before tasks, solves it in 8 639 nodes; no search in the
-    // usual flaw order (h_add or open-flaws best-first, h_add dive) does
-    // within 40 000 (measured in release).
+    // open goals before tasks, solves it in 46 385 nodes (most of them the
+    // fifth search's, whose goals do not wait for tasks); no search in the
+    // usual flaw order (h_add or open-flaws best-first or dive) does within
+    // 60 000 (measured in release).
     assert!(portfolio_solves(
         "hiking_ipc8-hier",
         "hiking_ipc8-hier.dom.anml",
         "hiking_ipc8-hier.p1-2-8.pb.anml",
-        10_000
+        50_000
     ));
 }
 
