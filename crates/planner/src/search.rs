@@ -41,14 +41,47 @@ const MOTIVATED_INSERTION_PENALTY: u64 = 100;
 /// The open nodes, in the order the strategy explores them.
 enum Open {
     Best(BinaryHeap<Reverse<(u64, Reverse<u32>, u32)>>),
-    Depth(Vec<u32>),
+    /// A dive's stack, the next node on top; a bounded dive's children
+    /// beyond its bound wait in [`DiveBound`].
+    Depth(Vec<u32>, Option<DiveBound>),
 }
+
+/// A bounded dive's limit on g + h (instances plus heuristic and penalty)
+/// and the children that exceeded it. When the stack is empty the limit
+/// grows to admit the least of them, and by half at least, and those within
+/// it go back on the stack: a depth-first search of plans of growing size,
+/// which no recursion can lead down forever, and which expands no node
+/// twice.
+#[derive(Default)]
+struct DiveBound {
+    limit: Option<u64>,
+    deferred: Vec<(u64, u32)>,
+}
+
+/// A bounded dive's first limit: this many times the g + h of φ0's child
+/// it ranks last (the greatest h plus penalty), or of 4 if that is less.
+const DIVE_BOUND_FACTOR: u64 = 2;
 
 impl Open {
     fn pop(&mut self) -> Option<u32> {
         match self {
             Open::Best(h) => h.pop().map(|Reverse((_, _, id))| id),
-            Open::Depth(s) => s.pop(),
+            Open::Depth(stack, bound) => {
+                if stack.is_empty()
+                    && let Some(b) = bound
+                    && let Some(least) = b.deferred.iter().map(|&(f, _)| f).min()
+                {
+                    let old = b.limit.unwrap_or(0);
+                    let limit = least.max(old + old / 2);
+                    b.limit = Some(limit);
+                    let (mut back, beyond): (Vec<_>, Vec<_>) =
+                        b.deferred.drain(..).partition(|&(f, _)| f <= limit);
+                    b.deferred = beyond;
+                    back.sort_by_key(|&(f, id)| (Reverse(f), Reverse(id)));
+                    stack.extend(back.into_iter().map(|(_, id)| id));
+                }
+                stack.pop()
+            }
         }
     }
 }
@@ -254,7 +287,12 @@ impl<'m> Search<'m> {
     fn new(
         prep: &Rc<Prepared<'m>>,
         config: &PlannerConfig,
-        (strategy, ranking, order): Member,
+        Member {
+            strategy,
+            ranking,
+            order,
+            bounded,
+        }: Member,
     ) -> Result<Option<Search<'m>>, PlanError> {
         let model = prep.model;
         let Some(mut plan) = PartialPlan::from_prepared(Rc::clone(prep), config.controllability)?
@@ -272,7 +310,7 @@ impl<'m> Search<'m> {
                 penalty: 0,
             }],
             open: match strategy {
-                Strategy::DepthFirst => Open::Depth(vec![0]),
+                Strategy::DepthFirst => Open::Depth(vec![0], bounded.then(DiveBound::default)),
                 Strategy::BestFirst | Strategy::Portfolio => {
                     Open::Best(BinaryHeap::from([Reverse((0, Reverse(0), 0))]))
                 }
@@ -281,7 +319,7 @@ impl<'m> Search<'m> {
             weight: u64::from(config.heuristic_weight),
             expansions: 0,
             allowance: 0,
-            slice: if strategy == Strategy::DepthFirst {
+            slice: if strategy == Strategy::DepthFirst && !bounded {
                 DIVE_SLICE
             } else {
                 SLICE
@@ -358,28 +396,58 @@ impl<'m> Search<'m> {
                     depth,
                     penalty,
                 });
-                children.push((g + self.weight * h + penalty, h + penalty, child));
+                children.push((g + self.weight * h + penalty, h + penalty, child, g));
             }
         }
         match &mut self.open {
             Open::Best(heap) => {
-                for (f, _, child) in children {
+                for (f, _, child, _) in children {
                     heap.push(Reverse((f, Reverse(depth), child)));
                 }
             }
-            Open::Depth(stack) => {
+            Open::Depth(stack, bound) => {
                 // Best (least h plus penalty, so that a dive tries
                 // motivated insertions last; then first listed) on top.
-                children.sort_by_key(|&(_, h, child)| (Reverse(h), Reverse(child)));
-                stack.extend(children.into_iter().map(|(_, _, c)| c));
+                children.sort_by_key(|&(_, h, child, _)| (Reverse(h), Reverse(child)));
+                for (_, h, child, g) in children {
+                    let f = g + h;
+                    let Some(b) = bound else {
+                        stack.push(child);
+                        continue;
+                    };
+                    if f > *b.limit.get_or_insert(DIVE_BOUND_FACTOR * f.max(4)) {
+                        b.deferred.push((f, child));
+                    } else {
+                        stack.push(child);
+                    }
+                }
             }
         }
         Step::Open
     }
 }
 
-/// One search of a portfolio: its strategy, its ranking, its flaw order.
-type Member = (Strategy, Ranking, FlawOrder);
+/// One search of a portfolio.
+#[derive(Clone, Copy, Debug)]
+struct Member {
+    strategy: Strategy,
+    ranking: Ranking,
+    order: FlawOrder,
+    /// A dive bounded by [`DiveBound`]; its turns are a best-first
+    /// search's, its nodes being as shallow.
+    bounded: bool,
+}
+
+impl Member {
+    fn new(strategy: Strategy, ranking: Ranking, order: FlawOrder) -> Member {
+        Member {
+            strategy,
+            ranking,
+            order,
+            bounded: false,
+        }
+    }
+}
 
 /// The searches `config` asks for: one per strategy and ranking (best-first
 /// before depth-first, h_add before open flaws), in the default flaw order.
@@ -390,15 +458,20 @@ type Member = (Strategy, Ranking, FlawOrder);
 ///   instead of 9 s, but race move_obj1/1b and handover-hier.2, which the
 ///   usual order solves, lost. The h_add best-first search alone, goals
 ///   first, solves p1-2-8 in 1 430 nodes (0.45 s); no dive solved p1-2-8,
-///   move_obj1/1b or handover-hier.2 in 10 s. A fifth search is the same
-///   with goals that do not wait for the tasks that may support them: a
-///   recursive method's condition then binds its variables before the
-///   recursion goes on (blocks_ipc2-full-hier's `uncover`, whose condition
-///   `[start] on(onA) == a` picks the block to remove). Measured on the 141
-///   problems at 20 s: 87 solved instead of 85, none lost (blocks
-///   full-hier p04-1 in 11.5 s, p05-1 in 14.6 s, which FAPE solves in about
-///   2 s); the 85 both solve took 116 s in all instead of 102 s. With
-///   goals not waiting in the fourth search instead, hiking p1-2-8 is lost.
+///   move_obj1/1b or handover-hier.2 in 10 s. A fifth search, also goals
+///   first, is a bounded dive ([`DiveBound`]) whose goals do not wait for
+///   the tasks that may support them: a recursive method's condition then
+///   binds its variables before the recursion goes on (blocks_ipc2-full-hier's
+///   `uncover`, whose condition `[start] on(onA) == a` picks the block to
+///   remove), and the bound stops a recursion the conditions do not.
+///   Measured on the 141 problems at 20 s: as a best-first search, 87
+///   solved instead of 85, none lost (blocks full-hier p04-1 in 11.5 s,
+///   p05-1 in 14.6 s); as the bounded dive, 90, none lost against that
+///   (p04-1 in 3.5 s, p05-1 in 8.7 s, and satellite_ipc8-hier p02, p03 and
+///   p05 in 3.2, 8.9 and 14.9 s, all five of which FAPE solves). With goals
+///   not waiting in the fourth search instead, hiking p1-2-8 is lost;
+///   bounding the h_add dive of the usual order costs logistics-hier p04-0
+///   192 327 nodes instead of 210.
 /// - without one, by an h_add dive that does not defer threats, which
 ///   solves satellite_ipc4_timewindows p04 in 208 nodes (0.12 s) where
 ///   every search that defers them fails in 8 s.
@@ -415,7 +488,11 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
     };
     let mut members: Vec<Member> = strategies
         .iter()
-        .flat_map(|&s| rankings.iter().map(move |&r| (s, r, FlawOrder::DEFAULT)))
+        .flat_map(|&s| {
+            rankings
+                .iter()
+                .map(move |&r| Member::new(s, r, FlawOrder::DEFAULT))
+        })
         .collect();
     if config.strategy == Strategy::Portfolio && config.ranking == Ranking::Portfolio {
         members.pop();
@@ -424,17 +501,20 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
                 goals_first: true,
                 ..FlawOrder::DEFAULT
             };
-            members.push((Strategy::BestFirst, Ranking::HAdd, goals_first));
-            members.push((
-                Strategy::BestFirst,
-                Ranking::HAdd,
-                FlawOrder {
-                    goals_wait: false,
-                    ..goals_first
-                },
-            ));
+            members.push(Member::new(Strategy::BestFirst, Ranking::HAdd, goals_first));
+            members.push(Member {
+                bounded: true,
+                ..Member::new(
+                    Strategy::DepthFirst,
+                    Ranking::HAdd,
+                    FlawOrder {
+                        goals_wait: false,
+                        ..goals_first
+                    },
+                )
+            });
         } else {
-            members.push((
+            members.push(Member::new(
                 Strategy::DepthFirst,
                 Ranking::HAdd,
                 FlawOrder {
@@ -452,8 +532,8 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
 /// expanded nodes. With [`Strategy::Portfolio`] or [`Ranking::Portfolio`]
 /// the searches of the portfolio (one per strategy and ranking, the
 /// open-flaws dive replaced as [`Strategy::Portfolio`] says) run side by
-/// side, taking turns of equal work (a dive's turn is a quarter of a
-/// best-first search's), and the first answer wins (any one exhausting its space
+/// side, taking turns of equal work (an unbounded dive's turn is a quarter
+/// of a best-first search's), and the first answer wins (any one exhausting its space
 /// proves that no plan exists). `Err` only for models the planner cannot
 /// handle.
 pub fn plan(
@@ -533,6 +613,31 @@ pub fn plan(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A bounded dive takes the nodes beyond its limit only once its stack
+    /// is empty, raising the limit to the least of them (and by half at
+    /// least), one limit at a time, and then none is left.
+    #[test]
+    fn a_bounded_dive_raises_its_limit_only_when_its_stack_is_empty() {
+        let mut open = Open::Depth(
+            vec![3],
+            Some(DiveBound {
+                limit: Some(10),
+                deferred: vec![(20, 6), (12, 5), (14, 4)],
+            }),
+        );
+        assert_eq!(open.pop(), Some(3));
+        // Limit max(12, 15) = 15: nodes 5 and 4, the better (5) on top.
+        assert_eq!(open.pop(), Some(5));
+        assert_eq!(open.pop(), Some(4));
+        // Limit max(20, 22) = 22: node 6.
+        assert_eq!(open.pop(), Some(6));
+        assert_eq!(open.pop(), None);
+        let Open::Depth(_, Some(bound)) = open else {
+            panic!("a bounded dive");
+        };
+        assert_eq!(bound.limit, Some(22));
+    }
 
     /// Two tasks of φ0: `visit`, listed first, has two methods and may
     /// start at 20; `tour` has three and may start at 0.

@@ -2,9 +2,10 @@
 //! different numbers of nodes: the ranking portfolio on blocks (h_add) and
 //! rovers (open flaws), interleaved, solves both within about twice the
 //! better ranking's nodes; the strategy portfolio solves a logistics
-//! hierarchy that depth-first dives solve and best-first does not, and its
-//! goals-first member solves a hiking hierarchy, and the member of a flat
-//! problem that does not defer threats a satellite problem.
+//! hierarchy that depth-first dives solve and best-first does not, its
+//! goals-first members solve a hiking and a satellite hierarchy, and the
+//! member of a flat problem that does not defer threats a satellite
+//! problem.
 
 mod common;
 
@@ -86,8 +87,8 @@ fn the_strategy_portfolio_solves_what_the_dives_solve() {
     assert!(nodes_with(&logistics, Strategy::BestFirst, Ranking::Portfolio, 10_000).is_none());
     // Of the five searches, the h_add dive does a quarter of each
     // best-first search's work per round, and its deep nodes cost more
-    // than their shallow ones: the portfolio needs about 44 times its nodes
-    // (9 232 against 210, measured in release).
+    // than their shallow ones: the portfolio needs about 42 times its nodes
+    // (8 760 against 210, measured in release).
     let portfolio = nodes_with(&logistics, Strategy::Portfolio, Ranking::Portfolio, 10_000);
     assert!(portfolio.is_some_and(|n| n <= 48 * dive.unwrap_or(0)));
 }
@@ -102,15 +103,32 @@ fn portfolio_solves(folder: &str, domain: &str, problem: &str, budget: u64) -> b
 #[test]
 fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
     // hiking_ipc8-hier p1-2-8: the portfolio, whose fourth search selects
-    // open goals before tasks, solves it in 46 385 nodes (most of them the
-    // fifth search's, whose goals do not wait for tasks); no search in the
-    // usual flaw order (h_add or open-flaws best-first or dive) does within
-    // 60 000 (measured in release).
+    // open goals before tasks, solves it in 52 922 nodes (most of them the
+    // fifth search's, a bounded dive whose goals do not wait for tasks); no
+    // search in the usual flaw order (h_add or open-flaws best-first or
+    // dive) does within 60 000 (measured in release).
     assert!(portfolio_solves(
         "hiking_ipc8-hier",
         "hiking_ipc8-hier.dom.anml",
         "hiking_ipc8-hier.p1-2-8.pb.anml",
-        50_000
+        60_000
+    ));
+}
+
+#[test]
+fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() {
+    // satellite_ipc8-hier p02: the portfolio, whose fifth search is a
+    // bounded dive with goals first, not waiting for tasks, solves it in
+    // 18 903 nodes. With a best-first search in its place the portfolio did
+    // not in 20 s (144 572 nodes). Alone, in 10 s, neither that search as
+    // an unbounded dive (117 847 nodes) nor an unbounded goals-first dive
+    // whose goals wait (11 248 nodes, depth 1 590) solved it (measured in
+    // release).
+    assert!(portfolio_solves(
+        "satellite_ipc8-hier",
+        "satellite_ipc8-hier.dom.anml",
+        "satellite_ipc8-hier.p02.pb.anml",
+        25_000
     ));
 }
 
