@@ -186,27 +186,37 @@ fn a_condition_no_open_task_can_support_in_time_is_a_flaw_at_once() {
     );
 }
 
-#[test]
-fn a_condition_an_open_task_may_still_support_waits() {
+/// The corridor whose recursive method also asks that the robot be at the
+/// target at its end, and the number of open goals listed once φ0's task is
+/// refined by that method, with goals waiting for tasks or not.
+fn corridor_with_end_condition(goals_wait: bool) -> (Model, usize) {
     use planner::{Controllability, Flaw, PartialPlan};
-    // The same method, asking also that the robot be at the target at its
-    // end: the open `walk` subtask may still move it there, so that
-    // condition waits while the one at the start is a flaw.
     let text = CORRIDOR.replace(
         "[start] loc == here;",
         "[start] loc == here;\n    [end] loc == target;",
     );
     let m = model(&text);
-    let mut pp = PartialPlan::new(&m, Controllability::None)
-        .unwrap()
-        .unwrap();
-    let recurse = pp.resolvers(&Flaw::UnrefinedTask(0))[1].clone();
-    assert!(pp.apply(&recurse));
-    let open = pp
-        .flaws()
-        .into_iter()
-        .filter(|f| matches!(f, Flaw::UnsupportedAssertion(_)))
-        .count();
+    let open = {
+        let mut pp = PartialPlan::new(&m, Controllability::None)
+            .unwrap()
+            .unwrap();
+        pp.set_goals_wait(goals_wait);
+        let recurse = pp.resolvers(&Flaw::UnrefinedTask(0))[1].clone();
+        assert!(pp.apply(&recurse));
+        pp.flaws()
+            .into_iter()
+            .filter(|f| matches!(f, Flaw::UnsupportedAssertion(_)))
+            .count()
+    };
+    (m, open)
+}
+
+#[test]
+fn a_condition_an_open_task_may_still_support_waits() {
+    // The open `walk` subtask may still move the robot to the target, so
+    // the condition at the method's end waits while the one at its start
+    // is a flaw.
+    let (m, open) = corridor_with_end_condition(true);
     assert_eq!(open, 1);
     let plan = solve(&m, &config());
     let moves = primitives(&plan)
@@ -218,26 +228,9 @@ fn a_condition_an_open_task_may_still_support_waits() {
 
 #[test]
 fn with_goals_not_waiting_a_condition_an_open_task_may_support_is_a_flaw() {
-    use planner::{Controllability, Flaw, PartialPlan};
-    // The plan of the test above, in the flaw order of the portfolio's
-    // member whose goals do not wait: both conditions are flaws at once.
-    let text = CORRIDOR.replace(
-        "[start] loc == here;",
-        "[start] loc == here;\n    [end] loc == target;",
-    );
-    let m = model(&text);
-    let mut pp = PartialPlan::new(&m, Controllability::None)
-        .unwrap()
-        .unwrap();
-    pp.set_goals_wait(false);
-    let recurse = pp.resolvers(&Flaw::UnrefinedTask(0))[1].clone();
-    assert!(pp.apply(&recurse));
-    let open = pp
-        .flaws()
-        .into_iter()
-        .filter(|f| matches!(f, Flaw::UnsupportedAssertion(_)))
-        .count();
-    assert_eq!(open, 2);
+    // In the flaw order of the portfolio's member whose goals do not wait,
+    // both conditions are flaws at once.
+    assert_eq!(corridor_with_end_condition(false).1, 2);
 }
 
 /// A visa obtained before the trip: `getVisa` has no annotation, so only
