@@ -112,11 +112,12 @@ impl PartialPlan<'_> {
             .collect();
         // An assertion waits while an unrefined task may still bring in a
         // change of its state variable early enough to support it: its
-        // supporter may come from that task's refinement.
+        // supporter may come from that task's refinement. Unless goals wait,
+        // no task is looked at.
         let open_tasks: Vec<(chronicle::TimepointId, usize)> = self
             .tasks
             .iter()
-            .filter(|t| t.refined_by.is_none())
+            .filter(|t| self.goals_wait && t.refined_by.is_none())
             .map(|t| (t.task.start, t.task.task.index()))
             .collect();
         for i in 0..self.assertions.len() {
@@ -125,11 +126,10 @@ impl PartialPlan<'_> {
                 continue;
             }
             let (sv, needed_at) = (self.symbol(i).index(), a.assertion.start);
-            let waits = self.goals_wait
-                && open_tasks.iter().any(|&(start, task)| {
-                    self.prep.task_change_delays[task][sv]
-                        .is_some_and(|delay| self.may_follow_by(start, needed_at, delay))
-                });
+            let waits = open_tasks.iter().any(|&(start, task)| {
+                self.prep.task_change_delays[task][sv]
+                    .is_some_and(|delay| self.may_follow_by(start, needed_at, delay))
+            });
             if !waits {
                 flaws.push(Flaw::UnsupportedAssertion(i));
             }

@@ -433,8 +433,9 @@ struct Member {
     strategy: Strategy,
     ranking: Ranking,
     order: FlawOrder,
-    /// A dive bounded by [`DiveBound`]; its turns are a best-first
-    /// search's, its nodes being as shallow.
+    /// A dive bounded by [`DiveBound`]. Its turns are a best-first
+    /// search's: with an unbounded dive's quarter turn, the fifth search of
+    /// a task network solved 87 of the 141 problems at 20 s instead of 90.
     bounded: bool,
 }
 
@@ -533,9 +534,9 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
 /// the searches of the portfolio (one per strategy and ranking, the
 /// open-flaws dive replaced as [`Strategy::Portfolio`] says) run side by
 /// side, taking turns of equal work (an unbounded dive's turn is a quarter
-/// of a best-first search's), and the first answer wins (any one exhausting its space
-/// proves that no plan exists). `Err` only for models the planner cannot
-/// handle.
+/// of a best-first search's), and the first answer wins (any one
+/// exhausting its space proves that no plan exists). `Err` only for models
+/// the planner cannot handle.
 pub fn plan(
     model: &Model,
     config: &PlannerConfig,

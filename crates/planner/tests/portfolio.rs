@@ -103,10 +103,10 @@ fn portfolio_solves(folder: &str, domain: &str, problem: &str, budget: u64) -> b
 #[test]
 fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
     // hiking_ipc8-hier p1-2-8: the portfolio, whose fourth search selects
-    // open goals before tasks, solves it in 52 922 nodes (most of them the
-    // fifth search's, a bounded dive whose goals do not wait for tasks); no
-    // search in the usual flaw order (h_add or open-flaws best-first or
-    // dive) does within 60 000 (measured in release).
+    // open goals before tasks, solves it in 52 922 nodes (8 639 before the
+    // fifth search, a bounded dive, took its turns); no search in the usual
+    // flaw order (h_add or open-flaws best-first or dive) does within
+    // 60 000 (measured in release).
     assert!(portfolio_solves(
         "hiking_ipc8-hier",
         "hiking_ipc8-hier.dom.anml",
