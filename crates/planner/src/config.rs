@@ -18,12 +18,14 @@ pub enum Strategy {
     DepthFirst,
     /// Both, each in its own search, interleaved; the first answer wins.
     /// Depth-first dives solve big problems of FAPE's corpus that
-    /// best-first does not finish (satellite_ipc8, logistics hierarchies),
+    /// best-first does not finish (logistics and satellite hierarchies),
     /// best-first the ones where the first dive goes wrong; best-first keeps
     /// the portfolio complete where the plan space is infinite. With
-    /// [`Ranking::Portfolio`], the open-flaws dive is replaced by an h_add
-    /// best-first search that selects open goals before tasks (problems with
-    /// a task network) or by an h_add dive that does not defer threats.
+    /// [`Ranking::Portfolio`], a problem with a task network has an h_add
+    /// best-first search and a bounded h_add dive that select open goals
+    /// before tasks in place of the open-flaws dive; a flat problem has
+    /// h_add best-first, open flaws at weights 1 and 2, h_add at weight 1
+    /// and an h_add dive that does not defer threats.
     Portfolio,
 }
 

@@ -292,6 +292,7 @@ impl<'m> Search<'m> {
             ranking,
             order,
             bounded,
+            weight,
         }: Member,
     ) -> Result<Option<Search<'m>>, PlanError> {
         let model = prep.model;
@@ -316,7 +317,7 @@ impl<'m> Search<'m> {
                 }
             },
             path: Vec::new(),
-            weight: u64::from(config.heuristic_weight),
+            weight: u64::from(weight.unwrap_or(config.heuristic_weight)),
             expansions: 0,
             allowance: 0,
             slice: if strategy == Strategy::DepthFirst && !bounded {
@@ -437,6 +438,9 @@ struct Member {
     /// search's: with an unbounded dive's quarter turn, the fifth search of
     /// a task network solved 87 of the 141 problems at 20 s instead of 90.
     bounded: bool,
+    /// The heuristic's weight in a best-first search; `None`:
+    /// [`PlannerConfig::heuristic_weight`].
+    weight: Option<u32>,
 }
 
 impl Member {
@@ -446,13 +450,24 @@ impl Member {
             ranking,
             order,
             bounded: false,
+            weight: None,
+        }
+    }
+
+    /// A best-first search of the default flaw order whose heuristic has
+    /// weight `weight`.
+    fn weighted(ranking: Ranking, weight: u32) -> Member {
+        Member {
+            weight: Some(weight),
+            ..Member::new(Strategy::BestFirst, ranking, FlawOrder::DEFAULT)
         }
     }
 }
 
 /// The searches `config` asks for: one per strategy and ranking (best-first
 /// before depth-first, h_add before open flaws), in the default flaw order.
-/// The full portfolio replaces its open-flaws dive:
+/// The full portfolio (both strategies, both rankings) replaces its
+/// open-flaws dive:
 /// - with a task network, by an h_add best-first search that selects goals
 ///   first. Measured on the corpus at 20 s with goals first in every
 ///   search: hiking_ipc8-hier p1-2-8 solved (1.2 s) and p1-2-7 in 0.75 s
@@ -475,7 +490,20 @@ impl Member {
 ///   192 327 nodes instead of 210.
 /// - without one, by an h_add dive that does not defer threats, which
 ///   solves satellite_ipc4_timewindows p04 in 208 nodes (0.12 s) where
-///   every search that defers them fails in 8 s.
+///   every search that defers them fails in 8 s. Its open-flaws best-first
+///   search and its h_add dive give way to best-first searches of lesser
+///   weight: open flaws at weight 1, h_add at weight 1, open flaws at
+///   weight 2. Greedy searches grow plans deep where a shallower one is
+///   right: alone, in 10 s, open flaws at weight 1 solves blocks p05-0
+///   (6.4 s) and p05-1 (0.25 s), h_add at weight 1 docks-flat.2 (2.4 s),
+///   open flaws at weight 2 satellite_ipc8 p05 (1.7 s), and no search at
+///   weight 3 or dive solves any of them; of the 54 flat problems of the
+///   141 that the portfolio solved at 60 s, open flaws at weight 1 solves
+///   every one that open flaws at weight 3 solves, and with it the h_add
+///   dive solves none that the others do not. Measured on the 75 flat
+///   problems of the 141 at 60 s: 58 solved instead of 54, none lost; the
+///   54 both solve took 1.8 times as long as in the run before (median of
+///   the ratios).
 fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
     let strategies: &[Strategy] = match config.strategy {
         Strategy::Portfolio => &[Strategy::BestFirst, Strategy::DepthFirst],
@@ -496,8 +524,8 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
         })
         .collect();
     if config.strategy == Strategy::Portfolio && config.ranking == Ranking::Portfolio {
-        members.pop();
         if hierarchical {
+            members.pop();
             let goals_first = FlawOrder {
                 goals_first: true,
                 ..FlawOrder::DEFAULT
@@ -515,14 +543,20 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
                 )
             });
         } else {
-            members.push(Member::new(
-                Strategy::DepthFirst,
-                Ranking::HAdd,
-                FlawOrder {
-                    defer_threats: false,
-                    ..FlawOrder::DEFAULT
-                },
-            ));
+            members = vec![
+                Member::new(Strategy::BestFirst, Ranking::HAdd, FlawOrder::DEFAULT),
+                Member::weighted(Ranking::OpenFlaws, 1),
+                Member::weighted(Ranking::HAdd, 1),
+                Member::weighted(Ranking::OpenFlaws, 2),
+                Member::new(
+                    Strategy::DepthFirst,
+                    Ranking::HAdd,
+                    FlawOrder {
+                        defer_threats: false,
+                        ..FlawOrder::DEFAULT
+                    },
+                ),
+            ];
         }
     }
     members
@@ -531,8 +565,8 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
 /// Plans for `model`: refines φ0 until no flaw is left (TemPlan), under the
 /// limits of `config`, calling `progress` every `config.progress_every`
 /// expanded nodes. With [`Strategy::Portfolio`] or [`Ranking::Portfolio`]
-/// the searches of the portfolio (one per strategy and ranking, the
-/// open-flaws dive replaced as [`Strategy::Portfolio`] says) run side by
+/// the searches of the portfolio (one per strategy and ranking; with both,
+/// the searches [`Strategy::Portfolio`] lists) run side by
 /// side, taking turns of equal work (an unbounded dive's turn is a quarter
 /// of a best-first search's), and the first answer wins (any one
 /// exhausting its space proves that no plan exists). `Err` only for models

@@ -3,9 +3,9 @@
 //! rovers (open flaws), interleaved, solves both within about twice the
 //! better ranking's nodes; the strategy portfolio solves a logistics
 //! hierarchy that depth-first dives solve and best-first does not, its
-//! goals-first members solve a hiking and a satellite hierarchy, and the
-//! member of a flat problem that does not defer threats a satellite
-//! problem.
+//! goals-first members solve a hiking and a satellite hierarchy; of a flat
+//! problem's members, the dive that does not defer threats solves a
+//! satellite problem, and open flaws at weight 1 a blocks problem.
 
 mod common;
 
@@ -137,12 +137,27 @@ fn the_portfolio_of_a_flat_problem_has_a_dive_that_does_not_defer_threats() {
     // satellite_ipc4_timewindows p04: the dive that separates threats on
     // unbound arguments at once solves it in about 200 nodes; the searches
     // that defer them do not within 50 000 (measured in release, 8 s each).
-    // The portfolio, where best-first does most expansions, solves it in
-    // 5 421.
+    // The portfolio, where the four best-first searches do most expansions,
+    // solves it in 10 792.
     assert!(portfolio_solves(
         "satellite_ipc4_timewindows",
         "satellite_ipc4_timewindows.dom.anml",
         "satellite_ipc4_timewindows.p04_pfile4.pb.anml",
-        8_000
+        14_000
     ));
+}
+
+#[test]
+fn the_portfolio_of_a_flat_problem_has_a_best_first_search_of_weight_one() {
+    // blocks_ipc2 p05-1: open flaws at weight 1 solves it alone in 4 025
+    // nodes; best-first at the default weight 3 does not within 100 000
+    // nodes with either ranking (measured in release), and the portfolio
+    // solves it in 15 212.
+    let blocks = corpus_model(
+        "blocks_ipc2",
+        "blocks_ipc2.dom.anml",
+        "blocks_ipc2.p05-1.pb.anml",
+    );
+    assert!(nodes_with(&blocks, Strategy::BestFirst, Ranking::Portfolio, 20_000).is_none());
+    assert!(nodes_with(&blocks, Strategy::Portfolio, Ranking::Portfolio, 20_000).is_some());
 }
