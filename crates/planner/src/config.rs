@@ -24,8 +24,8 @@ pub enum Strategy {
     /// [`Ranking::Portfolio`], a problem with a task network has an h_add
     /// best-first search and a bounded h_add dive that select open goals
     /// before tasks in place of the open-flaws dive; a flat problem has
-    /// h_add best-first, open flaws at weights 1 and 2, h_add at weight 1
-    /// and an h_add dive that does not defer threats.
+    /// h_add best-first, open flaws at weights 1 and 2, h_add at weight 1,
+    /// the h_add dive and an h_add dive that does not defer threats.
     Portfolio,
 }
 
@@ -68,7 +68,9 @@ pub struct PlannerConfig {
     /// The heuristic that ranks partial plans.
     pub ranking: Ranking,
     /// Weight of the heuristic in best-first search (1 is A*-like, larger is
-    /// greedier).
+    /// greedier). The full portfolio of a flat problem gives it to its h_add
+    /// best-first search; its other best-first searches have weights 1
+    /// and 2 ([`Strategy::Portfolio`]).
     pub heuristic_weight: u32,
     /// Stop with [`Outcome::LimitReached`] after this much time.
     pub timeout: Option<Duration>,

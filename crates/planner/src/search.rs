@@ -491,19 +491,20 @@ impl Member {
 /// - without one, by an h_add dive that does not defer threats, which
 ///   solves satellite_ipc4_timewindows p04 in 208 nodes (0.12 s) where
 ///   every search that defers them fails in 8 s. Its open-flaws best-first
-///   search and its h_add dive give way to best-first searches of lesser
-///   weight: open flaws at weight 1, h_add at weight 1, open flaws at
-///   weight 2. Greedy searches grow plans deep where a shallower one is
+///   search gives way to best-first searches of lesser weight: open flaws
+///   at weight 1, h_add at weight 1, open flaws at weight 2. Greedy
+///   searches grow plans deep where a shallower one is
 ///   right: alone, in 10 s, open flaws at weight 1 solves blocks p05-0
 ///   (6.4 s) and p05-1 (0.25 s), h_add at weight 1 docks-flat.2 (2.4 s),
 ///   open flaws at weight 2 satellite_ipc8 p05 (1.7 s), and no search at
 ///   weight 3 or dive solves any of them; of the 54 flat problems of the
 ///   141 that the portfolio solved at 60 s, open flaws at weight 1 solves
-///   every one that open flaws at weight 3 solves, and with it the h_add
-///   dive solves none that the others do not. Measured on the 75 flat
-///   problems of the 141 at 60 s: 58 solved instead of 54, none lost; the
-///   54 both solve took 1.8 times as long as in the run before (median of
-///   the ratios).
+///   every one that open flaws at weight 3 solves. Measured on the 75 flat
+///   problems of the 141 at 60 s without the h_add dive: 58 solved instead
+///   of 54, none lost. The h_add dive stays: without it, seven rovers
+///   problems of the whole corpus that it solves alone in 0.1–1.6 s were
+///   lost at 10 s; with it, 61 of those 82 problems are solved at 20 s
+///   against 55, none lost.
 fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
     let strategies: &[Strategy] = match config.strategy {
         Strategy::Portfolio => &[Strategy::BestFirst, Strategy::DepthFirst],
@@ -548,6 +549,7 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
                 Member::weighted(Ranking::OpenFlaws, 1),
                 Member::weighted(Ranking::HAdd, 1),
                 Member::weighted(Ranking::OpenFlaws, 2),
+                Member::new(Strategy::DepthFirst, Ranking::HAdd, FlawOrder::DEFAULT),
                 Member::new(
                     Strategy::DepthFirst,
                     Ranking::HAdd,

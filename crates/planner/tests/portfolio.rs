@@ -138,7 +138,7 @@ fn the_portfolio_of_a_flat_problem_has_a_dive_that_does_not_defer_threats() {
     // unbound arguments at once solves it in about 200 nodes; the searches
     // that defer them do not within 50 000 (measured in release, 8 s each).
     // The portfolio, where the four best-first searches do most expansions,
-    // solves it in 10 792.
+    // solves it in 10 920.
     assert!(portfolio_solves(
         "satellite_ipc4_timewindows",
         "satellite_ipc4_timewindows.dom.anml",
@@ -152,7 +152,7 @@ fn the_portfolio_of_a_flat_problem_has_a_best_first_search_of_weight_one() {
     // blocks_ipc2 p05-1: open flaws at weight 1 solves it alone in 4 025
     // nodes; best-first at the default weight 3 does not within 100 000
     // nodes with either ranking (measured in release), and the portfolio
-    // solves it in 15 212.
+    // solves it in 15 447.
     let blocks = corpus_model(
         "blocks_ipc2",
         "blocks_ipc2.dom.anml",
