@@ -493,8 +493,8 @@ impl Member {
 ///   every search that defers them fails in 8 s. Its open-flaws best-first
 ///   search gives way to best-first searches of lesser weight: open flaws
 ///   at weight 1, h_add at weight 1, open flaws at weight 2. Greedy
-///   searches grow plans deep where a shallower one is
-///   right: alone, in 10 s, open flaws at weight 1 solves blocks p05-0
+///   searches grow plans deep where a shallower one is right: alone, in
+///   10 s, open flaws at weight 1 solves blocks p05-0
 ///   (6.4 s) and p05-1 (0.25 s), h_add at weight 1 docks-flat.2 (2.4 s),
 ///   open flaws at weight 2 satellite_ipc8 p05 (1.7 s), and no search at
 ///   weight 3 or dive solves any of them; of the 54 flat problems of the
@@ -503,8 +503,8 @@ impl Member {
 ///   problems of the 141 at 60 s without the h_add dive: 58 solved instead
 ///   of 54, none lost. The h_add dive stays: without it, seven rovers
 ///   problems of the whole corpus that it solves alone in 0.1–1.6 s were
-///   lost at 10 s; with it, 61 of those 82 problems are solved at 20 s
-///   against 55, none lost.
+///   lost at 10 s; with it, 61 of the 82 (the 75 and those seven) are
+///   solved at 20 s against 55, none lost.
 fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
     let strategies: &[Strategy] = match config.strategy {
         Strategy::Portfolio => &[Strategy::BestFirst, Strategy::DepthFirst],
