@@ -506,6 +506,41 @@ impl Member {
 ///   lost at 10 s; with it, 61 of the 82 (the 75 and those seven) are
 ///   solved at 20 s against 55, none lost.
 fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
+    let best_first = |ranking| Member::new(Strategy::BestFirst, ranking, FlawOrder::DEFAULT);
+    let dive = |order| Member::new(Strategy::DepthFirst, Ranking::HAdd, order);
+    if config.strategy == Strategy::Portfolio && config.ranking == Ranking::Portfolio {
+        let goals_first = FlawOrder {
+            goals_first: true,
+            ..FlawOrder::DEFAULT
+        };
+        return if hierarchical {
+            vec![
+                best_first(Ranking::HAdd),
+                best_first(Ranking::OpenFlaws),
+                dive(FlawOrder::DEFAULT),
+                Member::new(Strategy::BestFirst, Ranking::HAdd, goals_first),
+                Member {
+                    bounded: true,
+                    ..dive(FlawOrder {
+                        goals_wait: false,
+                        ..goals_first
+                    })
+                },
+            ]
+        } else {
+            vec![
+                best_first(Ranking::HAdd),
+                Member::weighted(Ranking::OpenFlaws, 1),
+                Member::weighted(Ranking::HAdd, 1),
+                Member::weighted(Ranking::OpenFlaws, 2),
+                dive(FlawOrder::DEFAULT),
+                dive(FlawOrder {
+                    defer_threats: false,
+                    ..FlawOrder::DEFAULT
+                }),
+            ]
+        };
+    }
     let strategies: &[Strategy] = match config.strategy {
         Strategy::Portfolio => &[Strategy::BestFirst, Strategy::DepthFirst],
         Strategy::BestFirst => &[Strategy::BestFirst],
@@ -516,52 +551,14 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
         Ranking::HAdd => &[Ranking::HAdd],
         Ranking::OpenFlaws => &[Ranking::OpenFlaws],
     };
-    let mut members: Vec<Member> = strategies
+    strategies
         .iter()
         .flat_map(|&s| {
             rankings
                 .iter()
                 .map(move |&r| Member::new(s, r, FlawOrder::DEFAULT))
         })
-        .collect();
-    if config.strategy == Strategy::Portfolio && config.ranking == Ranking::Portfolio {
-        if hierarchical {
-            members.pop();
-            let goals_first = FlawOrder {
-                goals_first: true,
-                ..FlawOrder::DEFAULT
-            };
-            members.push(Member::new(Strategy::BestFirst, Ranking::HAdd, goals_first));
-            members.push(Member {
-                bounded: true,
-                ..Member::new(
-                    Strategy::DepthFirst,
-                    Ranking::HAdd,
-                    FlawOrder {
-                        goals_wait: false,
-                        ..goals_first
-                    },
-                )
-            });
-        } else {
-            members = vec![
-                Member::new(Strategy::BestFirst, Ranking::HAdd, FlawOrder::DEFAULT),
-                Member::weighted(Ranking::OpenFlaws, 1),
-                Member::weighted(Ranking::HAdd, 1),
-                Member::weighted(Ranking::OpenFlaws, 2),
-                Member::new(Strategy::DepthFirst, Ranking::HAdd, FlawOrder::DEFAULT),
-                Member::new(
-                    Strategy::DepthFirst,
-                    Ranking::HAdd,
-                    FlawOrder {
-                        defer_threats: false,
-                        ..FlawOrder::DEFAULT
-                    },
-                ),
-            ];
-        }
-    }
-    members
+        .collect()
 }
 
 /// Plans for `model`: refines φ0 until no flaw is left (TemPlan), under the
