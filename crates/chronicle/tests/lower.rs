@@ -135,3 +135,45 @@ tour(bob);
     insta::assert_snapshot!(chronicle::model_listing(&model));
     assert_eq!(model.execution_annotations().len(), 1);
 }
+
+#[test]
+fn unlabelled_subtasks_of_one_task_get_distinct_timepoint_names() {
+    // tms-hier's makeStructure has two unlabelled bakeAndTreatPiece
+    // subtasks: their timepoints once shared names, and a plan's network
+    // (which names timepoints after them) could not be rebuilt.
+    let text = "\
+type Piece;
+instance Piece p, q;
+action bake(Piece x) { duration := 2; };
+action both(Piece x, Piece y) {
+  [all] contains bake(x);
+  [all] contains bake(y);
+};
+both(p, q);
+";
+    let mut sources = Sources::new();
+    let id = sources.add("two.anml", text);
+    let parsed = parse(id, sources.text(id));
+    assert!(!parsed.has_errors(), "{:?}", parsed.diagnostics);
+    let lowered = lower(&[parsed.document]);
+    assert!(lowered.diagnostics.is_empty(), "{:?}", lowered.diagnostics);
+    let model = lowered.model.expect("a model");
+    let both = model.action(model.action_by_name("both").expect("action"));
+    let names: Vec<&str> = both
+        .chronicle
+        .timepoints
+        .iter()
+        .map(|t| t.name.as_str())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "start",
+            "end",
+            "start(bake)",
+            "end(bake)",
+            "start(bake#2)",
+            "end(bake#2)"
+        ]
+    );
+}

@@ -146,7 +146,7 @@ fn goto(
 /// portfolio that does not defer them solves, see [`members`]). Ranking them
 /// with the other flaws by resolver count instead solved only 9 of those 18.
 ///
-/// [`FlawOrder`] changes two of these rules.
+/// [`FlawOrder`] changes three of these rules.
 fn select(
     plan: &mut PartialPlan<'_>,
     flaws: &[Flaw],
@@ -183,6 +183,7 @@ fn select(
             _ if deferred(plan, f).is_some() => (5, 0),
             Flaw::ConflictingAssertions(..) => (1, 0),
             Flaw::UnsupportedAssertion(_) if order.goals_first => (2, 0),
+            Flaw::UnsupportedAssertion(a) if order.goals_by_time => (3, plan.earliest_need(*a)),
             Flaw::UnrefinedTask(t) => (3, plan.earliest_start(*t)),
             _ => (4, 0),
         };
@@ -200,8 +201,9 @@ fn select(
 }
 
 /// How [`select`] ranks a flaw, least first: its class (forced, threat,
-/// goal when goals come first, task, other, deferred threat), the earliest
-/// start of a task, the number of resolvers.
+/// goal when goals come first, task (and goal when goals rank by time),
+/// other, deferred threat), the earliest start of a task (or time a goal is
+/// needed), the number of resolvers.
 type SelectionKey = (u8, i64, usize);
 
 /// How [`select`] departs from its default order.
@@ -211,6 +213,11 @@ struct FlawOrder {
     /// network): a method's own conditions are linked, and its variables
     /// bound, before its subtasks are refined.
     goals_first: bool,
+    /// Open goals rank with the unrefined tasks by the earliest time each is
+    /// needed (an assertion's start, a task's start), as FAPE's `earliest`
+    /// flaw comparator ranks them, instead of after every task: the plan
+    /// is refined front to back, goals and tasks alike.
+    goals_by_time: bool,
     /// Threats that exist only for some values of their arguments wait
     /// (the default); `false` ranks them with the other threats.
     defer_threats: bool,
@@ -222,6 +229,7 @@ struct FlawOrder {
 impl FlawOrder {
     const DEFAULT: FlawOrder = FlawOrder {
         goals_first: false,
+        goals_by_time: false,
         defer_threats: true,
         goals_wait: true,
     };
@@ -293,6 +301,7 @@ impl<'m> Search<'m> {
             order,
             bounded,
             weight,
+            quarter_turns,
         }: Member,
     ) -> Result<Option<Search<'m>>, PlanError> {
         let model = prep.model;
@@ -320,7 +329,7 @@ impl<'m> Search<'m> {
             weight: u64::from(weight.unwrap_or(config.heuristic_weight)),
             expansions: 0,
             allowance: 0,
-            slice: if strategy == Strategy::DepthFirst && !bounded {
+            slice: if quarter_turns || (strategy == Strategy::DepthFirst && !bounded) {
                 DIVE_SLICE
             } else {
                 SLICE
@@ -441,6 +450,9 @@ struct Member {
     /// The heuristic's weight in a best-first search; `None`:
     /// [`PlannerConfig::heuristic_weight`].
     weight: Option<u32>,
+    /// Turns of [`DIVE_SLICE`] work, as an unbounded dive's, for a
+    /// best-first search that solves few problems, but those in few nodes.
+    quarter_turns: bool,
 }
 
 impl Member {
@@ -451,6 +463,7 @@ impl Member {
             order,
             bounded: false,
             weight: None,
+            quarter_turns: false,
         }
     }
 
@@ -487,7 +500,21 @@ impl Member {
 ///   p05 in 3.2, 8.9 and 14.9 s, all five of which FAPE solves). With goals
 ///   not waiting in the fourth search instead, hiking p1-2-8 is lost;
 ///   bounding the h_add dive of the usual order costs logistics-hier p04-0
-///   192 327 nodes instead of 210.
+///   192 327 nodes instead of 210. Its open-flaws best-first search ranks
+///   open goals with the tasks by time ([`FlawOrder::goals_by_time`]).
+///   Alone, 8 s each, that search solves tms-hier p05 (1.4 s) and p06
+///   (3.2 s; FAPE 3.9 s), which no search in the usual order or with goals
+///   first does, and springdoor door.1 and door.2 (0.10 s, 0.60 s), which
+///   among the others only the usual open-flaws search solved fast; but
+///   on the other 66 problems of the 141 it solved 19 against that
+///   search's 23 (eight lost, among them dwr.5, race move_obj1b and
+///   blocks-hier p04-1, p05-0 and p05-1; four gained), and h_add in that
+///   order solved 23 against 27. In the portfolio, on the 72 problems of
+///   the 141 with a task network at 20 s: 44 solved, as many as at 60 s
+///   before; tms-hier p05 and p06 and
+///   brackets.2 gained; dwr.5 (29 s at 60 s, 4.4 s before),
+///   handover-hier.3b and satellite_ipc8-hier p04 (25 s each at 60 s, 41
+///   and 42 s before) take longer than 20 s.
 /// - without one, by an h_add dive that does not defer threats, which
 ///   solves satellite_ipc4_timewindows p04 in 208 nodes (0.12 s) where
 ///   every search that defers them fails in 8 s. Its open-flaws best-first
@@ -497,14 +524,21 @@ impl Member {
 ///   10 s, open flaws at weight 1 solves blocks p05-0
 ///   (6.4 s) and p05-1 (0.25 s), h_add at weight 1 docks-flat.2 (2.4 s),
 ///   open flaws at weight 2 satellite_ipc8 p05 (1.7 s), and no search at
-///   weight 3 or dive solves any of them; of the 54 flat problems of the
-///   141 that the portfolio solved at 60 s, open flaws at weight 1 solves
-///   every one that open flaws at weight 3 solves. Measured on the 75 flat
-///   problems of the 141 at 60 s without the h_add dive: 58 solved instead
-///   of 54, none lost. The h_add dive stays: without it, seven rovers
-///   problems of the whole corpus that it solves alone in 0.1–1.6 s were
-///   lost at 10 s; with it, 61 of the 82 (the 75 and those seven) are
-///   solved at 20 s against 55, none lost.
+///   weight 3 or dive solves any of them. These were measured on 75
+///   problems of the 141 taken as flat, of which 65 are (the ten of
+///   rovers-hier and tms-hier have a task network, so they ran the other
+///   portfolio): of the 54 of them the portfolio solved at 60 s, open flaws
+///   at weight 1 solves every one that open flaws at weight 3 solves; at
+///   60 s without the h_add dive, 58 solved instead of 54, none lost. The
+///   h_add dive stays: without it, seven rovers problems of the whole
+///   corpus that it solves alone in 0.1–1.6 s were lost at 10 s; with it,
+///   61 of the 82 (the 75 and those seven) are solved at 20 s against 55,
+///   none lost. A seventh search, h_add best-first with goals ranked by
+///   time, takes quarter turns: alone it solves
+///   satellite_ipc4_timewindows p05 in 0.03 s (FAPE 6.1 s), which no other
+///   search does in 8 s, and none of the other 15 flat problems of the 141
+///   unsolved at 60 s; in the place of h_add at weight 1 it lost
+///   docks-flat.2.
 fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
     let best_first = |ranking| Member::new(Strategy::BestFirst, ranking, FlawOrder::DEFAULT);
     let dive = |order| Member::new(Strategy::DepthFirst, Ranking::HAdd, order);
@@ -513,10 +547,14 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
             goals_first: true,
             ..FlawOrder::DEFAULT
         };
+        let goals_by_time = FlawOrder {
+            goals_by_time: true,
+            ..FlawOrder::DEFAULT
+        };
         return if hierarchical {
             vec![
                 best_first(Ranking::HAdd),
-                best_first(Ranking::OpenFlaws),
+                Member::new(Strategy::BestFirst, Ranking::OpenFlaws, goals_by_time),
                 dive(FlawOrder::DEFAULT),
                 Member::new(Strategy::BestFirst, Ranking::HAdd, goals_first),
                 Member {
@@ -538,6 +576,10 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
                     defer_threats: false,
                     ..FlawOrder::DEFAULT
                 }),
+                Member {
+                    quarter_turns: true,
+                    ..Member::new(Strategy::BestFirst, Ranking::HAdd, goals_by_time)
+                },
             ]
         };
     }

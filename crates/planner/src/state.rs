@@ -805,6 +805,14 @@ impl<'m> PartialPlan<'m> {
             .unwrap_or(i64::MIN)
     }
 
+    /// The earliest time at which assertion `a` may start (`i64::MIN` when
+    /// nothing bounds it from below).
+    pub(crate) fn earliest_need(&self, a: usize) -> i64 {
+        self.window(self.assertions[a].assertion.start)
+            .0
+            .unwrap_or(i64::MIN)
+    }
+
     /// Opens a decision level.
     pub(crate) fn push(&mut self) {
         self.levels.push(Level {

@@ -3,9 +3,11 @@
 //! rovers (open flaws), interleaved, solves both within about twice the
 //! better ranking's nodes; the strategy portfolio solves a logistics
 //! hierarchy that depth-first dives solve and best-first does not, its
-//! goals-first members solve a hiking and a satellite hierarchy; of a flat
+//! goals-first members solve a hiking and a satellite hierarchy, and the
+//! member that ranks goals with tasks by time a machine-shop one; of a flat
 //! problem's members, the dive that does not defer threats solves a
-//! satellite problem, and open flaws at weight 1 a blocks problem.
+//! satellite problem, open flaws at weight 1 a blocks problem, and the
+//! search that ranks goals by time another satellite problem.
 
 mod common;
 
@@ -133,6 +135,18 @@ fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() 
 }
 
 #[test]
+fn the_portfolio_of_a_task_network_ranks_goals_with_tasks_by_time_in_one_search() {
+    // tms-hier p05: the portfolio, whose second search ranks open goals
+    // with the unrefined tasks by the earliest time each is needed, solves
+    // it in 5 054 nodes (that search alone in 1 288); best-first in the
+    // usual flaw order, h_add and open flaws interleaved, does not within
+    // 6 500, nor either alone within 8 000 (measured in release).
+    let tms = corpus_model("tms-hier", "tmshier.dom.anml", "tmshier.p05.pb.anml");
+    assert!(nodes_with(&tms, Strategy::BestFirst, Ranking::Portfolio, 6_500).is_none());
+    assert!(nodes_with(&tms, Strategy::Portfolio, Ranking::Portfolio, 6_500).is_some());
+}
+
+#[test]
 fn the_portfolio_of_a_flat_problem_has_a_dive_that_does_not_defer_threats() {
     // satellite_ipc4_timewindows p04: the dive that separates threats on
     // unbound arguments at once solves it in about 200 nodes; the searches
@@ -160,4 +174,20 @@ fn the_portfolio_of_a_flat_problem_has_a_best_first_search_of_weight_one() {
     );
     assert!(nodes_with(&blocks, Strategy::BestFirst, Ranking::Portfolio, 20_000).is_none());
     assert!(nodes_with(&blocks, Strategy::Portfolio, Ranking::Portfolio, 20_000).is_some());
+}
+
+#[test]
+fn the_portfolio_of_a_flat_problem_has_a_search_that_ranks_goals_by_time() {
+    // satellite_ipc4_timewindows p05: h_add best-first with open goals
+    // ranked by the earliest time they are needed solves it alone in
+    // 0.03 s, on quarter turns in the portfolio in 10 428 nodes; no other
+    // search of the portfolio does in 8 s, and the portfolio without it
+    // did not within 138 000 nodes (measured in release).
+    let satellite = corpus_model(
+        "satellite_ipc4_timewindows",
+        "satellite_ipc4_timewindows.dom.anml",
+        "satellite_ipc4_timewindows.p05_pfile5.pb.anml",
+    );
+    assert!(nodes_with(&satellite, Strategy::BestFirst, Ranking::HAdd, 12_000).is_none());
+    assert!(nodes_with(&satellite, Strategy::Portfolio, Ranking::Portfolio, 12_000).is_some());
 }

@@ -1356,16 +1356,33 @@ impl<'a> Lowerer<'a> {
                     return None;
                 }
             },
-            None => (
-                body.chronicle.add_timepoint(
-                    &format!("start({})", t.name.name),
-                    TimepointKind::Controllable,
-                ),
-                body.chronicle.add_timepoint(
-                    &format!("end({})", t.name.name),
-                    TimepointKind::Controllable,
-                ),
-            ),
+            // Unlabelled: named after the task, numbered from the second
+            // one of that task on, so that timepoint names stay unique.
+            None => {
+                let name = &t.name.name;
+                let same = body
+                    .chronicle
+                    .timepoints
+                    .iter()
+                    .filter(|tp| {
+                        tp.name
+                            .strip_prefix("start(")
+                            .and_then(|rest| rest.strip_prefix(name.as_str()))
+                            .is_some_and(|rest| rest == ")" || rest.starts_with('#'))
+                    })
+                    .count();
+                let tag = if same == 0 {
+                    name.clone()
+                } else {
+                    format!("{name}#{}", same + 1)
+                };
+                (
+                    body.chronicle
+                        .add_timepoint(&format!("start({tag})"), TimepointKind::Controllable),
+                    body.chronicle
+                        .add_timepoint(&format!("end({tag})"), TimepointKind::Controllable),
+                )
+            }
         };
         let (s, e) = (Time::at(start), Time::at(end));
         // An action's or method's unannotated subtask is placed only by the
