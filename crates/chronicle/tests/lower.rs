@@ -23,6 +23,17 @@ fn lower_example(names: &[&str]) -> Model {
     lowered.model.expect("a model")
 }
 
+/// Lowers one ANML text that parses and lowers without diagnostics.
+fn lower_text(name: &str, text: &str) -> Model {
+    let mut sources = Sources::new();
+    let id = sources.add(name, text);
+    let parsed = parse(id, sources.text(id));
+    assert!(!parsed.has_errors(), "{:?}", parsed.diagnostics);
+    let lowered = lower(&[parsed.document]);
+    assert!(lowered.diagnostics.is_empty(), "{:?}", lowered.diagnostics);
+    lowered.model.expect("a model")
+}
+
 fn action(model: &Model, name: &str) -> String {
     let a = model.action(model.action_by_name(name).expect("action"));
     let p = Printer::new(model, &a.chronicle);
@@ -125,13 +136,7 @@ t :in start + [5, 10];
 ::(observation_conditions(t) { [t] lit(r1) == false; })
 tour(bob);
 ";
-    let mut sources = Sources::new();
-    let id = sources.add("fape.anml", text);
-    let parsed = parse(id, sources.text(id));
-    assert!(!parsed.has_errors(), "{:?}", parsed.diagnostics);
-    let lowered = lower(&[parsed.document]);
-    assert!(lowered.diagnostics.is_empty(), "{:?}", lowered.diagnostics);
-    let model = lowered.model.expect("a model");
+    let model = lower_text("fape.anml", text);
     insta::assert_snapshot!(chronicle::model_listing(&model));
     assert_eq!(model.execution_annotations().len(), 1);
 }
@@ -151,13 +156,7 @@ action both(Piece x, Piece y) {
 };
 both(p, q);
 ";
-    let mut sources = Sources::new();
-    let id = sources.add("two.anml", text);
-    let parsed = parse(id, sources.text(id));
-    assert!(!parsed.has_errors(), "{:?}", parsed.diagnostics);
-    let lowered = lower(&[parsed.document]);
-    assert!(lowered.diagnostics.is_empty(), "{:?}", lowered.diagnostics);
-    let model = lowered.model.expect("a model");
+    let model = lower_text("two.anml", text);
     let both = model.action(model.action_by_name("both").expect("action"));
     let names: Vec<&str> = both
         .chronicle

@@ -1357,25 +1357,20 @@ impl<'a> Lowerer<'a> {
                 }
             },
             // Unlabelled: named after the task, numbered from the second
-            // one of that task on, so that timepoint names stay unique.
+            // one on (`start(bake)`, `start(bake#2)`, …) and past any label
+            // spelt as the task, so that timepoint names stay unique.
             None => {
                 let name = &t.name.name;
-                let same = body
-                    .chronicle
-                    .timepoints
-                    .iter()
-                    .filter(|tp| {
-                        tp.name
-                            .strip_prefix("start(")
-                            .and_then(|rest| rest.strip_prefix(name.as_str()))
-                            .is_some_and(|rest| rest == ")" || rest.starts_with('#'))
-                    })
-                    .count();
-                let tag = if same == 0 {
-                    name.clone()
-                } else {
-                    format!("{name}#{}", same + 1)
+                let taken = |tag: &str| {
+                    let start = format!("start({tag})");
+                    body.chronicle.timepoints.iter().any(|tp| tp.name == start)
                 };
+                let mut tag = name.clone();
+                let mut k = 1;
+                while taken(&tag) {
+                    k += 1;
+                    tag = format!("{name}#{k}");
+                }
                 (
                     body.chronicle
                         .add_timepoint(&format!("start({tag})"), TimepointKind::Controllable),
