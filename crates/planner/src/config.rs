@@ -71,9 +71,11 @@ pub struct PlannerConfig {
     /// The heuristic that ranks partial plans.
     pub ranking: Ranking,
     /// Weight of the heuristic in best-first search (1 is A*-like, larger is
-    /// greedier). The full portfolio of a flat problem gives it to its h_add
-    /// best-first search; its other best-first searches have weights 1
-    /// and 2 ([`Strategy::Portfolio`]).
+    /// greedier). The full portfolio of a flat problem gives it to two h_add
+    /// best-first searches (in the usual flaw order, and with open goals
+    /// ranked by time); its other best-first searches have weights 1 and 2
+    /// ([`Strategy::Portfolio`]). With a task network, every best-first
+    /// search has it.
     pub heuristic_weight: u32,
     /// Stop with [`Outcome::LimitReached`] after this much time.
     pub timeout: Option<Duration>,
