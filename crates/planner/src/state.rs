@@ -800,17 +800,18 @@ impl<'m> PartialPlan<'m> {
     /// The earliest time at which task `t` may start (`i64::MIN` when
     /// nothing bounds it from below).
     pub(crate) fn earliest_start(&self, t: usize) -> i64 {
-        self.window(Time::at(self.tasks[t].task.start))
-            .0
-            .unwrap_or(i64::MIN)
+        self.earliest(Time::at(self.tasks[t].task.start))
     }
 
     /// The earliest time at which assertion `a` may start (`i64::MIN` when
     /// nothing bounds it from below).
     pub(crate) fn earliest_need(&self, a: usize) -> i64 {
-        self.window(self.assertions[a].assertion.start)
-            .0
-            .unwrap_or(i64::MIN)
+        self.earliest(self.assertions[a].assertion.start)
+    }
+
+    /// The earliest value of `time` (`i64::MIN` when unbounded below).
+    fn earliest(&self, time: Time) -> i64 {
+        self.window(time).0.unwrap_or(i64::MIN)
     }
 
     /// Opens a decision level.
