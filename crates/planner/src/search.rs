@@ -479,44 +479,43 @@ impl Member {
 
 /// The searches `config` asks for: one per strategy and ranking (best-first
 /// before depth-first, h_add before open flaws), in the default flaw order.
-/// The full portfolio (both strategies, both rankings) replaces its
-/// open-flaws dive:
-/// - with a task network, by an h_add best-first search that selects goals
-///   first. Measured on the corpus at 20 s with goals first in every
-///   search: hiking_ipc8-hier p1-2-8 solved (1.2 s) and p1-2-7 in 0.75 s
-///   instead of 9 s, but race move_obj1/1b and handover-hier.2, which the
-///   usual order solves, lost. The h_add best-first search alone, goals
+/// The full portfolio (both strategies, both rankings) is a list of its
+/// own for each kind of problem, departing from that one as follows:
+/// - with a task network, the open-flaws dive gives way to an h_add best-first
+///   search that selects goals first. Measured on the corpus at 20 s with goals
+///   first in every search: hiking_ipc8-hier p1-2-8 solved (1.2 s) and p1-2-7
+///   in 0.75 s instead of 9 s, but race move_obj1/1b and handover-hier.2, which
+///   the usual order solves, lost. The h_add best-first search alone, goals
 ///   first, solves p1-2-8 in 1 430 nodes (0.45 s); no dive solved p1-2-8,
-///   move_obj1/1b or handover-hier.2 in 10 s. A fifth search, also goals
-///   first, is a bounded dive ([`DiveBound`]) whose goals do not wait for
-///   the tasks that may support them: a recursive method's condition then
-///   binds its variables before the recursion goes on (blocks_ipc2-full-hier's
-///   `uncover`, whose condition `[start] on(onA) == a` picks the block to
-///   remove), and the bound stops a recursion the conditions do not.
-///   Measured on the 141 problems at 20 s: as a best-first search, 87
-///   solved instead of 85, none lost (blocks full-hier p04-1 in 11.5 s,
-///   p05-1 in 14.6 s); as the bounded dive, 90, none lost against that
-///   (p04-1 in 3.5 s, p05-1 in 8.7 s, and satellite_ipc8-hier p02, p03 and
-///   p05 in 3.2, 8.9 and 14.9 s, all five of which FAPE solves). With goals
-///   not waiting in the fourth search instead, hiking p1-2-8 is lost;
-///   bounding the h_add dive of the usual order costs logistics-hier p04-0
-///   192 327 nodes instead of 210. Its open-flaws best-first search ranks
-///   open goals with the tasks by time ([`FlawOrder::goals_by_time`]).
-///   Alone, 8 s each, that search solves tms-hier p05 (1.4 s) and p06
-///   (3.2 s; FAPE 3.9 s), which no search in the usual order or with goals
-///   first does, and springdoor door.1 and door.2 (0.10 s, 0.60 s), which
-///   among the others only the usual open-flaws search solved fast; but
-///   on the other 66 problems of the 141 it solved 19 against that
-///   search's 23 (eight lost, among them dwr.5, race move_obj1b and
-///   blocks-hier p04-1, p05-0 and p05-1; four gained), and h_add in that
-///   order solved 23 against 27. In the portfolio, on the 72 problems of
-///   the 141 with a task network at 20 s: 44 solved, as many as at 60 s
-///   before; tms-hier p05 and p06 and
-///   brackets.2 gained; dwr.5 (29 s at 60 s, 4.4 s before),
-///   handover-hier.3b and satellite_ipc8-hier p04 (25 s each at 60 s, 41
-///   and 42 s before) take longer than 20 s.
-/// - without one, by an h_add dive that does not defer threats, which
-///   solves satellite_ipc4_timewindows p04 in 208 nodes (0.12 s) where
+///   move_obj1/1b or handover-hier.2 in 10 s. A fifth search, also goals first,
+///   is a bounded dive ([`DiveBound`]) whose goals do not wait for the tasks
+///   that may support them: a recursive method's condition then binds its
+///   variables before the recursion goes on (blocks_ipc2-full-hier's `uncover`,
+///   whose condition `[start] on(onA) == a` picks the block to remove), and the
+///   bound stops a recursion the conditions do not. Measured on the 141
+///   problems at 20 s: as a best-first search, 87 solved instead of 85, none
+///   lost (blocks full-hier p04-1 in 11.5 s, p05-1 in 14.6 s); as the bounded
+///   dive, 90, none lost against that (p04-1 in 3.5 s, p05-1 in 8.7 s, and
+///   satellite_ipc8-hier p02, p03 and p05 in 3.2, 8.9 and 14.9 s, all five of
+///   which FAPE solves). With goals not waiting in the fourth search instead,
+///   hiking p1-2-8 is lost; bounding the h_add dive of the usual order costs
+///   logistics-hier p04-0 192 327 nodes instead of 210. Its open-flaws
+///   best-first search ranks open goals with the tasks by time
+///   ([`FlawOrder::goals_by_time`]). Alone, 8 s each, that search solves
+///   tms-hier p05 (1.4 s) and p06 (3.2 s; FAPE 3.9 s), which no search in the
+///   usual order or with goals first does, and springdoor door.1 and door.2
+///   (0.10 s, 0.60 s), which among the others only the usual open-flaws search
+///   solved fast; but on the other 66 problems of the 141 it solved 19 against
+///   that search's 23 (eight lost, among them dwr.5, race move_obj1b and
+///   blocks-hier p04-1, p05-0 and p05-1; four gained), and h_add in that order
+///   solved 23 against 27. In the portfolio, on the 72 problems of the 141 with
+///   a task network at 20 s: 44 solved, as many as at 60 s before; tms-hier p05
+///   and p06 and brackets.2 gained; dwr.5 (29 s at 60 s, 4.4 s before),
+///   handover-hier.3b and satellite_ipc8-hier p04 (25 s each at 60 s, 41 and 42
+///   s before) take longer than 20 s.
+/// - without one, the open-flaws dive gives way to an h_add dive that does
+///   not defer threats, which solves satellite_ipc4_timewindows p04 in
+///   208 nodes (0.12 s) where
 ///   every search that defers them fails in 8 s. Its open-flaws best-first
 ///   search gives way to best-first searches of lesser weight: open flaws
 ///   at weight 1, h_add at weight 1, open flaws at weight 2. Greedy

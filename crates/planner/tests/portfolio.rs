@@ -102,6 +102,21 @@ fn portfolio_solves(folder: &str, domain: &str, problem: &str, budget: u64) -> b
     nodes_with(&model, Strategy::Portfolio, Ranking::Portfolio, budget).is_some()
 }
 
+/// The nodes to solve the corpus problem within `budget`, by best-first
+/// search under `ranking` in the usual flaw order, then by the default
+/// portfolio.
+fn best_first_and_portfolio(
+    (folder, domain, problem): (&str, &str, &str),
+    ranking: Ranking,
+    budget: u64,
+) -> (Option<u64>, Option<u64>) {
+    let model = corpus_model(folder, domain, problem);
+    (
+        nodes_with(&model, Strategy::BestFirst, ranking, budget),
+        nodes_with(&model, Strategy::Portfolio, Ranking::Portfolio, budget),
+    )
+}
+
 #[test]
 fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
     // hiking_ipc8-hier p1-2-8: the portfolio, whose fourth search selects
@@ -141,9 +156,13 @@ fn the_portfolio_of_a_task_network_ranks_goals_with_tasks_by_time_in_one_search(
     // it in 5 054 nodes (that search alone in 1 288); best-first in the
     // usual flaw order, h_add and open flaws interleaved, does not within
     // 6 500, nor either alone within 8 000 (measured in release).
-    let tms = corpus_model("tms-hier", "tmshier.dom.anml", "tmshier.p05.pb.anml");
-    assert!(nodes_with(&tms, Strategy::BestFirst, Ranking::Portfolio, 6_500).is_none());
-    assert!(nodes_with(&tms, Strategy::Portfolio, Ranking::Portfolio, 6_500).is_some());
+    let (best_first, portfolio) = best_first_and_portfolio(
+        ("tms-hier", "tmshier.dom.anml", "tmshier.p05.pb.anml"),
+        Ranking::Portfolio,
+        6_500,
+    );
+    assert!(best_first.is_none());
+    assert!(portfolio.is_some());
 }
 
 #[test]
@@ -167,13 +186,17 @@ fn the_portfolio_of_a_flat_problem_has_a_best_first_search_of_weight_one() {
     // nodes; best-first at the default weight 3 does not within 100 000
     // nodes with either ranking (measured in release), and the portfolio
     // solves it in 15 447.
-    let blocks = corpus_model(
-        "blocks_ipc2",
-        "blocks_ipc2.dom.anml",
-        "blocks_ipc2.p05-1.pb.anml",
+    let (best_first, portfolio) = best_first_and_portfolio(
+        (
+            "blocks_ipc2",
+            "blocks_ipc2.dom.anml",
+            "blocks_ipc2.p05-1.pb.anml",
+        ),
+        Ranking::Portfolio,
+        20_000,
     );
-    assert!(nodes_with(&blocks, Strategy::BestFirst, Ranking::Portfolio, 20_000).is_none());
-    assert!(nodes_with(&blocks, Strategy::Portfolio, Ranking::Portfolio, 20_000).is_some());
+    assert!(best_first.is_none());
+    assert!(portfolio.is_some());
 }
 
 #[test]
@@ -183,11 +206,15 @@ fn the_portfolio_of_a_flat_problem_has_a_search_that_ranks_goals_by_time() {
     // 0.03 s, on quarter turns in the portfolio in 10 428 nodes; no other
     // search of the portfolio does in 8 s, and the portfolio without it
     // did not within 138 000 nodes (measured in release).
-    let satellite = corpus_model(
-        "satellite_ipc4_timewindows",
-        "satellite_ipc4_timewindows.dom.anml",
-        "satellite_ipc4_timewindows.p05_pfile5.pb.anml",
+    let (best_first, portfolio) = best_first_and_portfolio(
+        (
+            "satellite_ipc4_timewindows",
+            "satellite_ipc4_timewindows.dom.anml",
+            "satellite_ipc4_timewindows.p05_pfile5.pb.anml",
+        ),
+        Ranking::HAdd,
+        12_000,
     );
-    assert!(nodes_with(&satellite, Strategy::BestFirst, Ranking::HAdd, 12_000).is_none());
-    assert!(nodes_with(&satellite, Strategy::Portfolio, Ranking::Portfolio, 12_000).is_some());
+    assert!(best_first.is_none());
+    assert!(portfolio.is_some());
 }
