@@ -21,14 +21,16 @@ pub enum Strategy {
     /// best-first does not finish (logistics and satellite hierarchies),
     /// best-first the ones where the first dive goes wrong; best-first keeps
     /// the portfolio complete where the plan space is infinite. With
-    /// [`Ranking::Portfolio`], a problem with a task network has three h_add
-    /// best-first searches (in the usual flaw order, with open goals ranked
-    /// with the tasks by time, and with open goals before tasks), the h_add
-    /// dive and a bounded h_add dive with open goals before tasks; a flat
-    /// problem has
-    /// h_add best-first, open flaws at weights 1 and 2, h_add at weight 1,
-    /// the h_add dive, an h_add dive that does not defer threats, and h_add
-    /// best-first with open goals ranked by time, on quarter turns.
+    /// [`Ranking::Portfolio`], a problem with a task network has h_add
+    /// best-first in the usual flaw order, open-flaws best-first with open
+    /// goals ranked with the tasks by time, h_add best-first with open goals
+    /// before tasks, the h_add dive, a bounded h_add dive with open goals
+    /// before tasks, and h_add best-first counting resolvers exactly (each
+    /// candidate applied), on quarter turns; a flat problem has h_add
+    /// best-first, open flaws at weights 1 and 2, h_add at weight 1, the
+    /// h_add dive, an h_add dive that does not defer threats, and, on quarter
+    /// turns, h_add best-first with open goals ranked by time and h_add at
+    /// weight 1 counting resolvers exactly.
     Portfolio,
 }
 

@@ -219,6 +219,53 @@ impl PartialPlan<'_> {
         found
     }
 
+    /// Whether some assertion from index `first_new` on (those the last
+    /// resolver added) may conflict with another assertion that no
+    /// separation can keep it from: every disjunct is already violated.
+    /// Constraints only accumulate below this node, so no refinement of the
+    /// plan can resolve that threat.
+    pub(crate) fn has_unsolvable_threat_since(&mut self, first_new: usize) -> bool {
+        let n = self.assertions.len();
+        for k in first_new..n {
+            let symbol = self.symbol(k);
+            for i in 0..n {
+                // Pairs of two new assertions are looked at once, from the later.
+                if i == k || (i >= first_new && i > k) || self.symbol(i) != symbol {
+                    continue;
+                }
+                let (a, b) = (i.min(k), i.max(k));
+                if self.safe_pairs.contains(&(a, b)) {
+                    continue;
+                }
+                if let Some((raw, merged)) = self.unentailed_separations(a, b) {
+                    let disjuncts = merged.as_deref().unwrap_or(&raw);
+                    if !disjuncts
+                        .iter()
+                        .any(|d| self.possible(d) && self.temporally_possible(d))
+                    {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// Whether `resolver` is one: applying it propagates without
+    /// inconsistency and leaves no threat of a new assertion unsolvable
+    /// ([`has_unsolvable_threat_since`](Self::has_unsolvable_threat_since),
+    /// the check FAPE makes on its open goals' resolvers). The plan is left as
+    /// it was.
+    pub(crate) fn viable(&mut self, resolver: &Resolver) -> bool {
+        let first_new = self.assertions.len();
+        if !self.apply(resolver) {
+            return false;
+        }
+        let viable = !self.has_unsolvable_threat_since(first_new);
+        self.undo();
+        viable
+    }
+
     /// The separation disjuncts of a possibly conflicting pair, `None` when
     /// the pair cannot conflict (some separation is entailed).
     pub(crate) fn separations(&mut self, i: usize, j: usize) -> Option<Vec<Vec<Constraint>>> {
@@ -634,6 +681,23 @@ impl PartialPlan<'_> {
             if self.prep.model.action(self.prep.action_of(*template)).motivated)
     }
 
+    /// Whether `resolver` inserts a supporter whose supporting change gives
+    /// the value it requires (`x == v :-> v`, one term on both sides): it
+    /// supports the goal only if the plan needs its other effects.
+    pub(crate) fn inserts_self_change(&self, resolver: &Resolver) -> bool {
+        let Resolver::InsertAction {
+            template, change, ..
+        } = resolver
+        else {
+            return false;
+        };
+        self.prep
+            .chronicle(*template)
+            .all_assertions()
+            .nth(*change)
+            .is_some_and(|c| c.is_change() && c.start_value() == Some(c.end_value()))
+    }
+
     /// Applies `resolver` in a new decision level and propagates. Returns
     /// `false`, leaving the plan as it was, when the result is inconsistent
     /// (or squeezes a contingent duration, unless controllability is ignored).
@@ -673,11 +737,12 @@ impl PartialPlan<'_> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::Controllability;
 
-    fn corpus_model(folder: &str, domain: &str, problem: &str) -> chronicle::Model {
+    /// A problem of the FAPE corpus: its domain file, then its problem file.
+    pub(crate) fn corpus_model(folder: &str, domain: &str, problem: &str) -> chronicle::Model {
         let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus/fape/");
         let mut sources = anml_parser::Sources::new();
         let ids: Vec<_> = [domain, problem]

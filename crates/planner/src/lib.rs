@@ -36,9 +36,13 @@
 //!   than the supported assertion's start, and a persistence carries it in
 //!   between (in S_T, so that threats to it are seen). Supporters are
 //!   changes and a-priori assertions, never other persistences. A new
-//!   action inserted as a supporter really changes the value (`a ≠ b` for
-//!   its change `x == a :-> b`): one that keeps it could be left out of any
-//!   plan, the supporter of its own condition persisting instead.
+//!   action inserted as a supporter that does nothing else really changes
+//!   the value (`a ≠ b` for its change `x == a :-> b`): one that keeps it
+//!   could be left out of any plan, the supporter of its own condition
+//!   persisting instead. One with other changes may keep the value (a
+//!   persistence cannot cross its change, so a goal after it may need it
+//!   as supporter); when it keeps it by its very terms (`x == v :-> v`) its
+//!   node is ranked later and the flaw's count leaves it out.
 //! - **Threats.** A pair of assertions is a conflict unless one of its
 //!   separation disjuncts ([`chronicle::separation_constraints`]) is
 //!   entailed; "before" and "meets with the same value" merge into "no later

@@ -38,6 +38,31 @@ const ROOT: u32 = u32::MAX;
 /// `international-travel.1`, which need the insertion.
 const MOTIVATED_INSERTION_PENALTY: u64 = 100;
 
+/// The rank added per supporter inserted for a value it already requires
+/// (its supporting change is `x == v :-> v`): such an action supports the
+/// goal only in a plan that needs its other effects, where a later flaw
+/// would insert it for one of those and link the goal to it; flaw selection
+/// does not count these resolvers either. Asking every new supporter to
+/// change the value instead (airport p03 in 18.9 s) cost completeness: the
+/// goal's supporter must come after such an action, a persistence cannot
+/// cross its change, and with exact resolver counts airport p01, p02 and
+/// pipesworld p01 were reported unsolvable.
+const SELF_CHANGE_PENALTY: u64 = 100;
+
+/// The rank a child made by `resolver` adds to its parent's: see
+/// [`MOTIVATED_INSERTION_PENALTY`] and [`SELF_CHANGE_PENALTY`]. Resolvers
+/// with a penalty are not counted by [`select`].
+fn penalty(plan: &PartialPlan<'_>, hierarchical: bool, resolver: &Resolver) -> u64 {
+    let mut p = 0;
+    if hierarchical && plan.inserts_motivated(resolver) {
+        p += MOTIVATED_INSERTION_PENALTY;
+    }
+    if plan.inserts_self_change(resolver) {
+        p += SELF_CHANGE_PENALTY;
+    }
+    p
+}
+
 /// The open nodes, in the order the strategy explores them.
 enum Open {
     Best(BinaryHeap<Reverse<(u64, Reverse<u32>, u32)>>),
@@ -172,11 +197,14 @@ fn select(
         {
             continue;
         }
-        let rs = plan.resolvers(f);
+        let mut rs = plan.resolvers(f);
+        if order.exact_counts && rs.len() > 1 {
+            rs.retain(|r| plan.viable(r));
+        }
         // Penalised resolvers do not count (see `MOTIVATED_INSERTION_PENALTY`).
         let n = rs
             .iter()
-            .filter(|r| !(hierarchical && plan.inserts_motivated(r)))
+            .filter(|r| penalty(plan, hierarchical, r) == 0)
             .count();
         let (class, start) = match f {
             _ if n <= 1 => (0, 0),
@@ -224,6 +252,12 @@ struct FlawOrder {
     /// Open goals wait for the unrefined tasks that may support them (the
     /// default, [`PartialPlan::set_goals_wait`]).
     goals_wait: bool,
+    /// Each flaw with several candidate resolvers counts only those that
+    /// apply and leave no threat unsolvable ([`PartialPlan::viable`]), as
+    /// FAPE counts its open goals' resolvers: more flaws are seen to be
+    /// forced or dead ends, at the price of applying every candidate of
+    /// every flaw looked at.
+    exact_counts: bool,
 }
 
 impl FlawOrder {
@@ -232,6 +266,7 @@ impl FlawOrder {
         goals_by_time: false,
         defer_threats: true,
         goals_wait: true,
+        exact_counts: false,
     };
 }
 
@@ -394,12 +429,8 @@ impl<'m> Search<'m> {
                 stats.nodes_generated += 1;
                 stats.max_depth = stats.max_depth.max(u64::from(depth));
                 let child = self.nodes.len() as u32;
-                let penalty = self.nodes[id as usize].penalty
-                    + if self.hierarchical && plan.inserts_motivated(&r) {
-                        MOTIVATED_INSERTION_PENALTY
-                    } else {
-                        0
-                    };
+                let penalty =
+                    self.nodes[id as usize].penalty + penalty(plan, self.hierarchical, &r);
                 self.nodes.push(Node {
                     parent: id,
                     resolver: Some(r),
@@ -538,6 +569,16 @@ impl Member {
 ///   search does in 8 s, and none of the other 15 flat problems of the 141
 ///   unsolved at 60 s; in the place of h_add at weight 1 it lost
 ///   docks-flat.2.
+/// - in both, a last search counts each flaw's resolvers exactly
+///   ([`FlawOrder::exact_counts`]), on quarter turns: h_add best-first with
+///   a task network, h_add at weight 1 without one. Alone it solves
+///   docks-hier hier.2 in 4 640 nodes and docks-flat.3 in 1 406 (FAPE: 185
+///   and 58 expansions), which no other search solved in 60 s (docks-flat.3
+///   not in 300 s, 2.6 million nodes). With exact counts in every search,
+///   at 20 s on the 141 problems, hier.2, hier.2b and docks-flat.3 were
+///   solved but about thirty others lost, most of them to time: each
+///   expansion applies every candidate of every flaw it looks at (9 ms a
+///   node on airport p03).
 fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
     let best_first = |ranking| Member::new(Strategy::BestFirst, ranking, FlawOrder::DEFAULT);
     let dive = |order| Member::new(Strategy::DepthFirst, Ranking::HAdd, order);
@@ -548,6 +589,10 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
         };
         let goals_by_time = FlawOrder {
             goals_by_time: true,
+            ..FlawOrder::DEFAULT
+        };
+        let exact_counts = FlawOrder {
+            exact_counts: true,
             ..FlawOrder::DEFAULT
         };
         return if hierarchical {
@@ -562,6 +607,10 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
                         goals_wait: false,
                         ..goals_first
                     })
+                },
+                Member {
+                    quarter_turns: true,
+                    ..Member::new(Strategy::BestFirst, Ranking::HAdd, exact_counts)
                 },
             ]
         } else {
@@ -578,6 +627,11 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
                 Member {
                     quarter_turns: true,
                     ..Member::new(Strategy::BestFirst, Ranking::HAdd, goals_by_time)
+                },
+                Member {
+                    order: exact_counts,
+                    quarter_turns: true,
+                    ..Member::weighted(Ranking::HAdd, 1)
                 },
             ]
         };
@@ -741,6 +795,98 @@ action tour(Room target) {
         chronicle::parse_and_lower(&sources, &[id])
             .model
             .expect("a model")
+    }
+
+    /// φ0 holds `loc = a`; the plan needs `b` over [10, 20] and `a` again
+    /// at 30.
+    const THERE_AND_BACK: &str = "
+type Room;
+instance Room a, b;
+fluent Room loc;
+action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
+[start] loc := a;
+[10, 20] loc == b;
+[30, 30] loc == a;
+";
+
+    #[test]
+    fn exact_counts_leave_out_a_link_whose_threat_nothing_can_separate() {
+        let m = model(THERE_AND_BACK);
+        let mut plan = PartialPlan::new(&m, Controllability::None)
+            .unwrap()
+            .unwrap();
+        // The goal at 30: φ0's `a` persisting to 30 would cross [10, 20].
+        let goal = plan
+            .flaws()
+            .into_iter()
+            .find(|f| {
+                plan.resolvers(f)
+                    .iter()
+                    .any(|r| matches!(r, Resolver::Link { .. }))
+            })
+            .expect("the goal at 30 has a link candidate");
+        let candidates = plan.resolvers(&goal);
+        assert!(
+            matches!(
+                candidates.as_slice(),
+                [Resolver::Link { .. }, Resolver::InsertAction { .. }]
+            ),
+            "{candidates:?}"
+        );
+        // The link applies; only the threat it leaves has no separation.
+        assert!(plan.apply(&candidates[0]));
+        plan.undo();
+        assert!(!plan.viable(&candidates[0]));
+        assert!(plan.viable(&candidates[1]));
+        let flaws = [goal];
+        let (_, usual) = select(&mut plan, &flaws, false, FlawOrder::DEFAULT);
+        assert_eq!(usual.len(), 2);
+        let exact = FlawOrder {
+            exact_counts: true,
+            ..FlawOrder::DEFAULT
+        };
+        let (_, counted) = select(&mut plan, &flaws, false, exact);
+        assert_eq!(counted, vec![candidates[1].clone()]);
+    }
+
+    /// The nodes `member` alone expands to solve `model`, within `budget`.
+    fn nodes_alone(model: &Model, member: Member, budget: u64) -> Option<u64> {
+        let config = PlannerConfig::default();
+        let prep = Rc::new(Prepared::new(model).expect("supported"));
+        let mut search = Search::new(&prep, &config, member)
+            .expect("supported")
+            .expect("consistent");
+        let mut stats = SearchStats::default();
+        let (mut flaws, mut depth) = (0, 0);
+        while stats.nodes_expanded < budget {
+            match search.step(&mut stats, &mut flaws, &mut depth) {
+                Step::Solved => return Some(stats.nodes_expanded),
+                Step::Exhausted => return None,
+                Step::Open => {}
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn exact_counts_solve_docks_flat_2_in_a_tenth_of_the_nodes() {
+        let m = crate::flaws::tests::corpus_model(
+            "docks",
+            "docks-flat.dom.anml",
+            "docks-flat.2.pb.anml",
+        );
+        let usual = Member::weighted(Ranking::HAdd, 1);
+        let exact = Member {
+            order: FlawOrder {
+                exact_counts: true,
+                ..FlawOrder::DEFAULT
+            },
+            ..usual
+        };
+        let budget = 4_000;
+        let counted = nodes_alone(&m, exact, budget);
+        assert!(counted.is_some(), "exact counts: {counted:?}");
+        assert_eq!(nodes_alone(&m, usual, budget), None);
     }
 
     #[test]

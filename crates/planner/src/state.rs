@@ -1235,14 +1235,26 @@ impl<'m> PartialPlan<'m> {
     ) -> Result<(), Dead> {
         let first = self.assertions.len();
         self.instantiate(template, None, None, None)?;
-        // A new supporter really changes the value. One whose supporting
-        // change is `x == v :-> v` could be left out of any plan that has
-        // it: the supporter of its own condition persists instead (the
-        // change held `x` over its interval, so nothing else changed it
-        // there), and a plan that needs its other changes inserts it
-        // through one of those.
+        // A new supporter that does nothing else really changes the value:
+        // an instance whose only change is `x == v :-> v`, with no subtask,
+        // and not `motivated` (no task needs it) can be left out of any plan
+        // that has it, the supporter of its condition persisting instead.
+        // One that does more may not: a persistence of `v` cannot cross its
+        // change, so a goal it supports in a plan that needs its other
+        // changes has no other supporter. (Asking every new supporter to
+        // change its value lost airport p01, p02 and pipesworld p01 when
+        // flaws were chosen by exact resolver counts, see `crate::search`.)
+        let ch = self.prep.chronicle(template);
+        let does_nothing_else = ch.all_assertions().filter(|a| a.is_change()).count() == 1
+            && ch.tasks.is_empty()
+            && !self
+                .prep
+                .model
+                .action(self.prep.action_of(template))
+                .motivated;
         let c = &self.assertions[first + change].assertion;
-        if c.is_change()
+        if does_nothing_else
+            && c.is_change()
             && let Some(from) = c.start_value()
         {
             self.add_constraint(&Constraint::Neq(from, c.end_value()))?;

@@ -4,7 +4,8 @@
 //! interval, conditions that wait for open tasks only while those may
 //! support them in time, required concurrency (an effect that needs a
 //! condition coming after it), tasks of φ0 with fixed intervals, which end
-//! within the plan, and new supporters, which change the value they give.
+//! within the plan, and new supporters, which change the value they give
+//! unless they also change something else.
 
 mod common;
 
@@ -374,6 +375,42 @@ fn a_new_supporter_changes_the_value_it_gives() {
         vec![chronicle::Value::Object(m.object_by_name("v").unwrap())]
     );
     // With one road, navigate(r, w, w) would change nothing: not inserted.
-    let m = model(&SELF_CHANGE.replace("instance Road w, v;", "instance Road w;"));
+    let one_road = SELF_CHANGE.replace("instance Road w, v;", "instance Road w;");
+    let m = model(&one_road);
     assert!(insert_supporter(&m).is_none());
+    // A navigate that also changes something else may be needed for that.
+    let m = model(
+        &one_road
+            .replace("fluent Road loc;", "fluent Road loc; fluent boolean moved;")
+            .replace(
+                "[all] r.loc == a :-> b;",
+                "[all] r.loc == a :-> b; [end] r.moved := true;",
+            ),
+    );
+    assert!(insert_supporter(&m).is_some());
+}
+
+/// `light` keeps `loc` where it is and lights the lamp: the goal on `loc`
+/// at the end must be supported by it, since φ0's value cannot persist
+/// across its change.
+const LIGHT: &str = "
+type Room;
+instance Room a;
+fluent Room loc;
+fluent boolean lit;
+action light(Room x) { duration := 2; [all] loc == x :-> x; [end] lit := true; };
+[start] { loc := a; lit := false; };
+[end] loc == a;
+[end] lit == true;
+";
+
+#[test]
+fn a_supporter_that_keeps_the_value_is_inserted_when_its_other_change_is_needed() {
+    // With every new supporter made to change its value, the search that
+    // counts resolvers exactly linked the `loc` goal to φ0 (its only
+    // resolver left), found the lamp's threat unsolvable and reported the
+    // problem unsolvable.
+    let m = model(LIGHT);
+    let plan = solve(&m, &config());
+    assert_eq!(primitives(&plan), vec!["light(a)"]);
 }

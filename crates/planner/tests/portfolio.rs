@@ -120,15 +120,16 @@ fn best_first_and_portfolio(
 #[test]
 fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
     // hiking_ipc8-hier p1-2-8: the portfolio, whose fourth search selects
-    // open goals before tasks, solves it in 52 922 nodes (8 639 before the
-    // fifth search, a bounded dive, took its turns); no search in the usual
-    // flaw order (h_add or open-flaws best-first or dive) does within
-    // 60 000 (measured in release).
+    // open goals before tasks, solves it in 80 088 nodes (52 922 before the
+    // sixth search, which counts resolvers exactly, took its turns; 8 639
+    // before the fifth, a bounded dive, did); no search in the usual flaw
+    // order (h_add or open-flaws best-first or dive) does within 60 000
+    // (measured in release).
     assert!(portfolio_solves(
         "hiking_ipc8-hier",
         "hiking_ipc8-hier.dom.anml",
         "hiking_ipc8-hier.p1-2-8.pb.anml",
-        60_000
+        90_000
     ));
 }
 
@@ -136,7 +137,7 @@ fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
 fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() {
     // satellite_ipc8-hier p02: the portfolio, whose fifth search is a
     // bounded dive with goals first, not waiting for tasks, solves it in
-    // 18 903 nodes. With a best-first search in its place the portfolio did
+    // 18 797 nodes. With a best-first search in its place the portfolio did
     // not in 20 s (144 572 nodes). Alone, in 10 s, neither that search as
     // an unbounded dive (117 847 nodes) nor an unbounded goals-first dive
     // whose goals wait (11 248 nodes, depth 1 590) solved it (measured in
@@ -153,7 +154,7 @@ fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() 
 fn the_portfolio_of_a_task_network_ranks_goals_with_tasks_by_time_in_one_search() {
     // tms-hier p05: the portfolio, whose second search ranks open goals
     // with the unrefined tasks by the earliest time each is needed, solves
-    // it in 5 054 nodes (that search alone in 1 288); best-first in the
+    // it in 5 175 nodes (that search alone in 1 288); best-first in the
     // usual flaw order, h_add and open flaws interleaved, does not within
     // 6 500, nor either alone within 8 000 (measured in release).
     let (best_first, portfolio) = best_first_and_portfolio(
@@ -171,7 +172,7 @@ fn the_portfolio_of_a_flat_problem_has_a_dive_that_does_not_defer_threats() {
     // unbound arguments at once solves it in about 200 nodes; the searches
     // that defer them do not within 50 000 (measured in release, 8 s each).
     // The portfolio, where the four best-first searches do most expansions,
-    // solves it in 10 920.
+    // solves it in 10 835.
     assert!(portfolio_solves(
         "satellite_ipc4_timewindows",
         "satellite_ipc4_timewindows.dom.anml",
@@ -185,7 +186,7 @@ fn the_portfolio_of_a_flat_problem_has_a_best_first_search_of_weight_one() {
     // blocks_ipc2 p05-1: open flaws at weight 1 solves it alone in 4 025
     // nodes; best-first at the default weight 3 does not within 100 000
     // nodes with either ranking (measured in release), and the portfolio
-    // solves it in 15 447.
+    // solves it in 16 391.
     let (best_first, portfolio) = best_first_and_portfolio(
         (
             "blocks_ipc2",
@@ -203,7 +204,7 @@ fn the_portfolio_of_a_flat_problem_has_a_best_first_search_of_weight_one() {
 fn the_portfolio_of_a_flat_problem_has_a_search_that_ranks_goals_by_time() {
     // satellite_ipc4_timewindows p05: h_add best-first with open goals
     // ranked by the earliest time they are needed solves it alone in
-    // 0.03 s, on quarter turns in the portfolio in 10 428 nodes; no other
+    // 0.03 s, on quarter turns in the portfolio in 10 384 nodes; no other
     // search of the portfolio does in 8 s, and the portfolio without it
     // did not within 138 000 nodes (measured in release).
     let (best_first, portfolio) = best_first_and_portfolio(

@@ -69,7 +69,7 @@ enum StrategyArg {
     BestFirst,
     /// Depth-first, backtracking on the trail.
     Dfs,
-    /// Both, in interleaved searches; the first answer wins (with both rankings: when the problem has tasks, the searches are h_add best-first in the usual flaw order, with open goals ranked with the tasks by time, and with open goals before tasks, the h_add dive, and a bounded dive that links open goals before refining tasks without waiting for the tasks that may support a goal; when it has none, the searches are h_add best-first at weight 3, open flaws at weights 1 and 2, h_add at weight 1, the h_add dive, a dive that separates every threat at once, and h_add best-first with open goals ranked by time).
+    /// Both, in interleaved searches; the first answer wins (with both rankings: when the problem has tasks, the searches are h_add best-first in the usual flaw order, open-flaws best-first with open goals ranked with the tasks by time, h_add best-first with open goals before tasks, the h_add dive, a bounded dive that links open goals before refining tasks without waiting for the tasks that may support a goal, and h_add best-first counting resolvers exactly by applying each candidate; when it has none, the searches are h_add best-first at weight 3, open flaws at weights 1 and 2, h_add at weight 1, the h_add dive, a dive that separates every threat at once, h_add best-first with open goals ranked by time, and h_add at weight 1 counting resolvers exactly).
     Portfolio,
 }
 
