@@ -46,7 +46,9 @@ const MOTIVATED_INSERTION_PENALTY: u64 = 100;
 /// change the value instead (airport p03 in 18.9 s) cost completeness: the
 /// goal's supporter must come after such an action, a persistence cannot
 /// cross its change, and with exact resolver counts airport p01, p02 and
-/// pipesworld p01 were reported unsolvable.
+/// pipesworld p01 were reported unsolvable. Without this rank airport p03
+/// (which FAPE solves) was not solved in 60 s (307 377 nodes), with it in
+/// 27.0 s; pipesworld p02 pays for it, 31.1 s against 4.8 s.
 const SELF_CHANGE_PENALTY: u64 = 100;
 
 /// The rank a child made by `resolver` adds to its parent's: see
@@ -171,7 +173,8 @@ fn goto(
 /// portfolio that does not defer them solves, see [`members`]). Ranking them
 /// with the other flaws by resolver count instead solved only 9 of those 18.
 ///
-/// [`FlawOrder`] changes three of these rules.
+/// [`FlawOrder`] changes three of these rules, and how resolvers are
+/// counted ([`FlawOrder::exact_counts`]).
 fn select(
     plan: &mut PartialPlan<'_>,
     flaws: &[Flaw],
@@ -868,8 +871,10 @@ action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
         None
     }
 
+    /// docks-flat.2: h_add at weight 1 alone solves it in 557 nodes with
+    /// exact counts, in 19 451 without (measured in release).
     #[test]
-    fn exact_counts_solve_docks_flat_2_in_a_tenth_of_the_nodes() {
+    fn exact_counts_solve_docks_flat_2_in_far_fewer_nodes() {
         let m = crate::flaws::tests::corpus_model(
             "docks",
             "docks-flat.dom.anml",
