@@ -1241,9 +1241,10 @@ impl<'m> PartialPlan<'m> {
         // that has it, the supporter of its condition persisting instead.
         // One that does more may not: a persistence of `v` cannot cross its
         // change, so a goal it supports in a plan that needs its other
-        // changes has no other supporter. (Asking every new supporter to
-        // change its value lost airport p01, p02 and pipesworld p01 when
-        // flaws were chosen by exact resolver counts, see `crate::search`.)
+        // changes has no other supporter. Asking every new supporter to
+        // change its value made the search incomplete: with exact resolver
+        // counts (`crate::search`) airport p01, p02 and pipesworld p01 were
+        // reported unsolvable.
         let ch = self.prep.chronicle(template);
         let does_nothing_else = ch.all_assertions().filter(|a| a.is_change()).count() == 1
             && ch.tasks.is_empty()
