@@ -40,6 +40,14 @@ struct Budget {
     tries: usize,
 }
 
+/// The greatest h_add cost of a reachable fluent. Costs add up along
+/// chains of actions (each move of airport_ipc4 p21 needs five conditions,
+/// so a taxi route of thirty segments costs more than 5^27); without a cap
+/// they overflowed and the fluents at the end of long routes were taken as
+/// unreachable, which pruned every plan of airport p21–p50 at φ0. The cap
+/// leaves room to add thousands of capped costs and weigh them.
+const MAX_COST: u64 = 1 << 40;
+
 /// A ground fluent: state variable, argument values, value (value indices).
 type Fluent = (usize, Vec<u32>, u32);
 
@@ -407,16 +415,20 @@ impl Reachability {
                 actions.push((pre, eff, i, params));
             }
         }
-        // h_add by a fixpoint over the ground actions.
+        // h_add by a fixpoint over the ground actions. An effect is
+        // reachable when the conditions it needs are; its cost is capped
+        // (`u64::MAX` stands for unreachable only).
         loop {
             let mut changed = false;
             for (pre, eff, _, _) in &actions {
                 for (e, needed) in eff {
-                    let mut c: u64 = 1;
-                    for &p in needed {
-                        c = c.saturating_add(cost[pre[p]]);
-                    }
-                    if c < u64::MAX / 2 && c < cost[*e] {
+                    let c = needed.iter().try_fold(1u64, |c, &p| {
+                        let cp = cost[pre[p]];
+                        (cp != u64::MAX).then(|| c.saturating_add(cp).min(MAX_COST))
+                    });
+                    if let Some(c) = c
+                        && c < cost[*e]
+                    {
                         cost[*e] = c;
                         changed = true;
                     }

@@ -414,3 +414,41 @@ fn a_supporter_that_keeps_the_value_is_inserted_when_its_other_change_is_needed(
     let plan = solve(&m, &config());
     assert_eq!(primitives(&plan), vec!["light(a)"]);
 }
+
+/// A chain of 70 nodes that two state variables walk together, one step at
+/// a time: each step needs both at its start, so the h_add cost of the last
+/// node doubles at every step (more than 2^64 at the end).
+fn two_walkers(nodes: usize) -> String {
+    let names: Vec<String> = (0..nodes).map(|i| format!("n{i}")).collect();
+    let mut text = format!(
+        "type Node;
+instance Node {};
+constant boolean next(Node x, Node y);
+fluent Node p;
+fluent Node q;
+action step(Node x, Node y) {{
+  duration := 1;
+  next(x, y);
+  [all] p == x :-> y;
+  [all] q == x :-> y;
+}};
+[start] {{ p := n0; q := n0; }};
+[end] p == n{};
+",
+        names.join(", "),
+        nodes - 1
+    );
+    for i in 1..nodes {
+        text.push_str(&format!("next(n{}, n{i}) := true;\n", i - 1));
+    }
+    text
+}
+
+#[test]
+fn a_goal_at_the_end_of_a_long_chain_is_reachable() {
+    // Its h_add cost once overflowed and was taken as unreachable: the
+    // problem was reported unsolvable at φ0.
+    let m = model(&two_walkers(70));
+    let plan = solve(&m, &config());
+    assert_eq!(primitives(&plan).len(), 69);
+}
