@@ -40,12 +40,13 @@ struct Budget {
     tries: usize,
 }
 
-/// The greatest h_add cost of a reachable fluent. Costs add up along
-/// chains of actions (each move of airport_ipc4 p21 needs five conditions,
-/// so a taxi route of thirty segments costs more than 5^27); without a cap
-/// they overflowed and the fluents at the end of long routes were taken as
-/// unreachable, which pruned every plan of airport p21–p50 at φ0. The cap
-/// leaves room to add thousands of capped costs and weigh them.
+/// The greatest h_add cost of a reachable fluent. A fluent's cost sums
+/// the costs of all the conditions of the action that gives it, so costs
+/// grow exponentially along a chain of actions with several conditions
+/// each. Without a cap they passed the old bound of 2^63 on the long taxi
+/// routes of airport p21–p50, whose fluents were then taken as unreachable
+/// and every plan pruned at φ0. The cap leaves room to add thousands of
+/// capped costs and weigh them.
 const MAX_COST: u64 = 1 << 40;
 
 /// A ground fluent: state variable, argument values, value (value indices).

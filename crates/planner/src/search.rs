@@ -48,7 +48,7 @@ const MOTIVATED_INSERTION_PENALTY: u64 = 100;
 /// cross its change, and with exact resolver counts airport p01, p02 and
 /// pipesworld p01 were reported unsolvable. Without this rank airport p03
 /// (which FAPE solves) was not solved in 60 s (307 377 nodes), with it in
-/// 27.0 s; pipesworld p02 pays for it, 31.1 s against 4.8 s.
+/// 161 277 nodes; pipesworld p02 pays for it, 165 769 nodes against 26 159.
 const SELF_CHANGE_PENALTY: u64 = 100;
 
 /// The rank a child made by `resolver` adds to its parent's: see
@@ -577,11 +577,13 @@ impl Member {
 ///   a task network, h_add at weight 1 without one. Alone it solves
 ///   docks-hier hier.2 in 4 640 nodes and docks-flat.3 in 1 406 (FAPE: 185
 ///   and 58 expansions), which no other search solved in 60 s (docks-flat.3
-///   not in 300 s, 2.6 million nodes). With exact counts in every search,
-///   at 20 s on the 141 problems, hier.2, hier.2b and docks-flat.3 were
-///   solved but about thirty others lost, most of them to time: each
-///   expansion applies every candidate of every flaw it looks at (9 ms a
-///   node on airport p03).
+///   not in 300 s, 2.6 million nodes). With exact counts in every search
+///   (and the old rule that every new supporter changes its value, which
+///   made some searches report false dead ends, see `insert_supporter`), at
+///   20 s on the 141 problems, hier.2, hier.2b and docks-flat.3 were solved
+///   but about thirty others lost, most of them to time: each expansion
+///   applies every candidate of every flaw it looks at (6 508 nodes in 59 s
+///   on airport p03, measured in a build with debugging hooks).
 fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
     let best_first = |ranking| Member::new(Strategy::BestFirst, ranking, FlawOrder::DEFAULT);
     let dive = |order| Member::new(Strategy::DepthFirst, Ranking::HAdd, order);
@@ -812,12 +814,17 @@ action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
 [30, 30] loc == a;
 ";
 
+    /// φ0's partial plan, controllability ignored.
+    fn phi0(m: &Model) -> PartialPlan<'_> {
+        PartialPlan::new(m, Controllability::None)
+            .expect("supported")
+            .expect("consistent")
+    }
+
     #[test]
     fn exact_counts_leave_out_a_link_whose_threat_nothing_can_separate() {
         let m = model(THERE_AND_BACK);
-        let mut plan = PartialPlan::new(&m, Controllability::None)
-            .unwrap()
-            .unwrap();
+        let mut plan = phi0(&m);
         // The goal at 30: φ0's `a` persisting to 30 would cross [10, 20].
         let goal = plan
             .flaws()
@@ -897,9 +904,7 @@ action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
     #[test]
     fn the_task_that_may_start_first_is_refined_first() {
         let m = model(TWO_TASKS);
-        let mut plan = PartialPlan::new(&m, Controllability::None)
-            .unwrap()
-            .unwrap();
+        let mut plan = phi0(&m);
         let flaws = plan.flaws();
         assert_eq!(flaws, vec![Flaw::UnrefinedTask(0), Flaw::UnrefinedTask(1)]);
         assert_eq!(plan.earliest_start(0), 20);
