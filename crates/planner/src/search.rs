@@ -181,7 +181,7 @@ fn select(
     hierarchical: bool,
     order: FlawOrder,
 ) -> (Flaw, Vec<Resolver>) {
-    let mut best: Option<(SelectionKey, Flaw, Vec<Resolver>)> = None;
+    let mut best: Option<(SelectionKey, Flaw, Vec<Resolver>, Probed)> = None;
     let deferred = |plan: &PartialPlan<'_>, f: &Flaw| match f {
         Flaw::ConflictingAssertions(i, j) if order.defer_threats => {
             (!plan.same_state_variable(*i, *j)).then_some((*i, *j))
@@ -200,17 +200,13 @@ fn select(
         {
             continue;
         }
-        let mut rs = plan.resolvers(f);
-        if order.exact_counts && rs.len() > 1 {
-            rs.retain(|r| plan.viable(r));
-        }
+        let rs = plan.resolvers(f);
         // Penalised resolvers do not count (see `MOTIVATED_INSERTION_PENALTY`).
-        let n = rs
+        let counted: Vec<bool> = rs
             .iter()
-            .filter(|r| penalty(plan, hierarchical, r) == 0)
-            .count();
+            .map(|r| penalty(plan, hierarchical, r) == 0)
+            .collect();
         let (class, start) = match f {
-            _ if n <= 1 => (0, 0),
             _ if deferred(plan, f).is_some() => (5, 0),
             Flaw::ConflictingAssertions(..) => (1, 0),
             Flaw::UnsupportedAssertion(_) if order.goals_first => (2, 0),
@@ -218,18 +214,57 @@ fn select(
             Flaw::UnrefinedTask(t) => (3, plan.earliest_start(*t)),
             _ => (4, 0),
         };
-        let key = (class, start, n);
-        let forced = n <= 1;
-        if best.as_ref().is_none_or(|(k, _, _)| key < *k) {
-            best = Some((key, f.clone(), rs));
+        // With exact counts each candidate is applied to be counted, but
+        // only as far as the count can still matter: a flaw whose class and
+        // start rank after the best one's is chosen only if forced, so two
+        // viable resolvers settle it; with the same class and start, as
+        // many as the best one has.
+        let mut viable: Probed = vec![None; rs.len()];
+        let n = if order.exact_counts && rs.len() > 1 {
+            let limit = match &best {
+                Some(((bc, bs, _), ..)) if (class, start) > (*bc, *bs) => 2,
+                Some(((bc, bs, bn), ..)) if (class, start) == (*bc, *bs) => (*bn).max(2),
+                _ => usize::MAX,
+            };
+            let mut n = 0;
+            for (k, r) in rs.iter().enumerate() {
+                if n == limit {
+                    break;
+                }
+                if counted[k] {
+                    let v = plan.viable(r);
+                    viable[k] = Some(v);
+                    n += usize::from(v);
+                }
+            }
+            n
+        } else {
+            viable.fill(Some(true));
+            counted.iter().filter(|&&c| c).count()
+        };
+        let key = if n <= 1 { (0, 0, n) } else { (class, start, n) };
+        if best.as_ref().is_none_or(|(k, ..)| key < *k) {
+            best = Some((key, f.clone(), rs, viable));
         }
-        if forced {
+        if n <= 1 {
             break;
         }
     }
-    let (_, f, rs) = best.expect("select is called with at least one flaw");
+    let (_, f, rs, viable) = best.expect("select is called with at least one flaw");
+    // The chosen flaw's candidates not probed yet (its penalised ones) are
+    // probed now: its children are the viable ones.
+    let rs = rs
+        .into_iter()
+        .zip(viable)
+        .filter(|(r, v)| v.unwrap_or_else(|| plan.viable(r)))
+        .map(|(r, _)| r)
+        .collect();
     (f, rs)
 }
+
+/// Per candidate resolver of a flaw, whether [`PartialPlan::viable`] found
+/// it viable; `None` where [`select`] did not probe it.
+type Probed = Vec<Option<bool>>;
 
 /// How [`select`] ranks a flaw, least first: its class (forced, threat,
 /// goal when goals come first, task (and goal when goals rank by time),
@@ -258,8 +293,12 @@ struct FlawOrder {
     /// Each flaw with several candidate resolvers counts only those that
     /// apply and leave no threat unsolvable ([`PartialPlan::viable`]), as
     /// FAPE counts its open goals' resolvers: more flaws are seen to be
-    /// forced or dead ends, at the price of applying every candidate of
-    /// every flaw looked at.
+    /// forced or dead ends, at the price of applying the candidates of the
+    /// flaws looked at. A flaw's candidates are applied only while its count
+    /// can still beat the best flaw's (two, for a flaw that wins only if
+    /// forced), which chooses as applying them all does, in 1.4 to 2 times
+    /// less time (docks-hier hier.2c: 8 663 nodes in 3.3 s instead of 4.7 s,
+    /// with the search alone).
     exact_counts: bool,
 }
 
@@ -582,7 +621,8 @@ impl Member {
 ///   made some searches report false dead ends, see `insert_supporter`), at
 ///   20 s on the 141 problems, hier.2, hier.2b and docks-flat.3 were solved
 ///   but about thirty others lost, most of them to time: each expansion
-///   applies every candidate of every flaw it looks at (6 508 nodes in 59 s
+///   applied every candidate of every flaw it looked at, before the early stop
+///   of [`FlawOrder::exact_counts`] (6 508 nodes in 59 s
 ///   on airport p03, measured in a build with debugging hooks).
 fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
     let best_first = |ranking| Member::new(Strategy::BestFirst, ranking, FlawOrder::DEFAULT);
@@ -899,6 +939,133 @@ action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
         let counted = nodes_alone(&m, exact, budget);
         assert!(counted.is_some(), "exact counts: {counted:?}");
         assert_eq!(nodes_alone(&m, usual, budget), None);
+    }
+
+    /// [`select`] with exact counts as first written: every candidate of
+    /// every flaw looked at is applied, penalised ones too.
+    fn select_probing_all(
+        plan: &mut PartialPlan<'_>,
+        flaws: &[Flaw],
+        hierarchical: bool,
+        order: FlawOrder,
+    ) -> (Flaw, Vec<Resolver>) {
+        let deferred = |plan: &PartialPlan<'_>, f: &Flaw| match f {
+            Flaw::ConflictingAssertions(i, j) if order.defer_threats => {
+                (!plan.same_state_variable(*i, *j)).then_some((*i, *j))
+            }
+            _ => None,
+        };
+        let only_deferred = flaws.first().is_some_and(|f| deferred(plan, f).is_some());
+        let mut best: Option<(SelectionKey, Flaw, Vec<Resolver>)> = None;
+        for f in flaws {
+            if !only_deferred
+                && let Some((i, j)) = deferred(plan, f)
+                && !plan.forced_threat(i, j)
+            {
+                continue;
+            }
+            let mut rs = plan.resolvers(f);
+            if rs.len() > 1 {
+                rs.retain(|r| plan.viable(r));
+            }
+            let n = rs
+                .iter()
+                .filter(|r| penalty(plan, hierarchical, r) == 0)
+                .count();
+            let (class, start) = match f {
+                _ if n <= 1 => (0, 0),
+                _ if deferred(plan, f).is_some() => (5, 0),
+                Flaw::ConflictingAssertions(..) => (1, 0),
+                Flaw::UnsupportedAssertion(_) if order.goals_first => (2, 0),
+                Flaw::UnsupportedAssertion(a) if order.goals_by_time => (3, plan.earliest_need(*a)),
+                Flaw::UnrefinedTask(t) => (3, plan.earliest_start(*t)),
+                _ => (4, 0),
+            };
+            let key = (class, start, n);
+            if best.as_ref().is_none_or(|(k, ..)| key < *k) {
+                best = Some((key, f.clone(), rs));
+            }
+            if n <= 1 {
+                break;
+            }
+        }
+        let (_, f, rs) = best.expect("a flaw");
+        (f, rs)
+    }
+
+    /// Exact counts stop probing a flaw's candidates once its count can no
+    /// longer win; along a walk down the search of a corpus problem, with
+    /// and without a task network, the flaw chosen and its children are the
+    /// same as when every candidate is probed.
+    #[test]
+    fn exact_counts_stop_early_and_choose_as_probing_every_candidate() {
+        // Random walks in race grow hundreds of flaws past 30 steps.
+        for (folder, domain, problem, order, steps) in [
+            (
+                "docks",
+                "docks-flat.dom.anml",
+                "docks-flat.2.pb.anml",
+                FlawOrder::DEFAULT,
+                150,
+            ),
+            (
+                "docks-hier",
+                "hier.dom.anml",
+                "hier.2c.pb.anml",
+                FlawOrder::DEFAULT,
+                150,
+            ),
+            (
+                "race",
+                "race.dom.anml",
+                "race.move_obj1.pb.anml",
+                FlawOrder::DEFAULT,
+                25,
+            ),
+            (
+                "docks-hier",
+                "hier.dom.anml",
+                "hier.2c.pb.anml",
+                FlawOrder {
+                    goals_first: true,
+                    ..FlawOrder::DEFAULT
+                },
+                150,
+            ),
+        ] {
+            let m = crate::flaws::tests::corpus_model(folder, domain, problem);
+            let hierarchical = !m.problem().tasks.is_empty();
+            let order = FlawOrder {
+                exact_counts: true,
+                ..order
+            };
+            let mut plan = phi0(&m);
+            let (mut choices, mut seed) = (0, 7_u64);
+            for walk in 0..6 {
+                while plan.undo() {}
+                for step in 0..steps {
+                    let flaws = plan.flaws();
+                    if flaws.is_empty() {
+                        break;
+                    }
+                    let fast = select(&mut plan, &flaws, hierarchical, order);
+                    let all = select_probing_all(&mut plan, &flaws, hierarchical, order);
+                    assert_eq!(fast, all, "{problem}, walk {walk}, step {step}");
+                    choices += usize::from(fast.1.len() > 1);
+                    // Down a child drawn at random (a linear congruential
+                    // generator), for walks unlike the search's.
+                    seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+                    let Some(r) = fast.1.get((seed >> 33) as usize % fast.1.len().max(1)) else {
+                        break;
+                    };
+                    // A single candidate is not probed: it may fail.
+                    if !plan.apply(r) {
+                        break;
+                    }
+                }
+            }
+            assert!(choices > 0, "{problem}: the walks met choices");
+        }
     }
 
     #[test]

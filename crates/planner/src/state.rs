@@ -580,11 +580,17 @@ pub struct PartialPlan<'m> {
     /// found it is undone (it is on the trail).
     pub(crate) safe_pairs: FxHashSet<(usize, usize)>,
     /// The separation disjuncts (`chronicle::separation_constraints`) of
-    /// pairs of assertions `(i, j)`, `i < j`, at `[j][i]`. They depend on
-    /// the two assertions only, so they stay until assertion `j` is undone.
-    /// Recomputing them at every node for every possibly conflicting pair was
-    /// a fifth of the time per node on the dock-worker-robots example.
-    separation_cache: Vec<FxHashMap<usize, Option<Disjuncts>>>,
+    /// pairs of assertions `(i, j)`, `i < j`, in row `j`. They depend on
+    /// the two assertions only, so a row outlives the undoing of its
+    /// assertion: the search re-applies the resolvers it probed or left, and
+    /// the assertion it re-creates at that index is most often the same
+    /// (docks-hier hier.2c, exact-counts search alone: 2.7 s instead of 3.3
+    /// s when rows went with their assertion). Recomputing them at every
+    /// node for every possibly conflicting pair was a fifth of the time per
+    /// node on the dock-worker-robots example.
+    separation_cache: Vec<SeparationRow>,
+    /// The stamp the next assertion unlike the last at its index gets.
+    next_stamp: u64,
     /// The pairs [`conflicts`](Self::conflicts) found possibly conflicting,
     /// with their unentailed separations, for the state it saw: emptied by
     /// every `push` and `undo`, so that flaw selection and the threat's
@@ -639,6 +645,7 @@ impl<'m> PartialPlan<'m> {
             levels: Vec::new(),
             safe_pairs: FxHashSet::default(),
             separation_cache: Vec::new(),
+            next_stamp: 0,
             current_separations: FxHashMap::default(),
             stn,
         };
@@ -859,7 +866,6 @@ impl<'m> PartialPlan<'m> {
         self.delays.truncate(l.delays);
         self.delay_exact.truncate(l.delays);
         self.assertions.truncate(l.assertions);
-        self.separation_cache.truncate(l.assertions);
         self.tasks.truncate(l.tasks);
         self.instances.truncate(l.instances);
         self.links.truncate(l.links);
@@ -999,6 +1005,23 @@ impl<'m> PartialPlan<'m> {
 
     fn add_assertion(&mut self, a: TemporalAssertion, pa: PlanAssertion) -> Result<usize, Dead> {
         self.add_constraint(&a.implied_constraint())?;
+        let k = self.assertions.len();
+        if self
+            .separation_cache
+            .get(k)
+            .is_none_or(|row| row.assertion != a)
+        {
+            let row = SeparationRow {
+                assertion: a.clone(),
+                stamp: self.next_stamp,
+                pairs: FxHashMap::default(),
+            };
+            self.next_stamp += 1;
+            match self.separation_cache.get_mut(k) {
+                Some(old) => *old = row,
+                None => self.separation_cache.push(row),
+            }
+        }
         self.assertions.push(PlanAssertion { assertion: a, ..pa });
         Ok(self.assertions.len() - 1)
     }
@@ -1301,16 +1324,16 @@ impl<'m> PartialPlan<'m> {
     /// The separation disjuncts of assertions `i < j` (`None` when they
     /// cannot conflict whatever the constraints), from the cache.
     pub(crate) fn raw_separations(&mut self, i: usize, j: usize) -> Option<Disjuncts> {
-        if self.separation_cache.len() <= j {
-            self.separation_cache.resize_with(j + 1, FxHashMap::default);
-        }
-        if let Some(d) = self.separation_cache[j].get(&i) {
+        let stamp = self.separation_cache[i].stamp;
+        if let Some((s, d)) = self.separation_cache[j].pairs.get(&i)
+            && *s == stamp
+        {
             return d.clone();
         }
         let d =
             separation_constraints(&self.assertions[i].assertion, &self.assertions[j].assertion)
                 .map(Rc::from);
-        self.separation_cache[j].insert(i, d.clone());
+        self.separation_cache[j].pairs.insert(i, (stamp, d.clone()));
         d
     }
 
@@ -1330,6 +1353,19 @@ impl<'m> PartialPlan<'m> {
     pub(crate) fn symbol(&self, i: usize) -> StateVarId {
         self.assertions[i].assertion.state_variable.state_variable
     }
+}
+
+/// The separation disjuncts of one assertion index `j` against those
+/// before it (see `PartialPlan::separation_cache`).
+#[derive(Debug)]
+struct SeparationRow {
+    /// The assertion they were computed for.
+    assertion: TemporalAssertion,
+    /// Changes whenever another assertion takes index `j`: the disjuncts of
+    /// a later index with this one are valid only for the stamp they record.
+    stamp: u64,
+    /// By index `i < j`: the stamp of `i` then, and the disjuncts.
+    pairs: FxHashMap<usize, (u64, Option<Disjuncts>)>,
 }
 
 /// The elements of a chronicle just imported.
