@@ -182,12 +182,7 @@ fn select(
     order: FlawOrder,
 ) -> (Flaw, Vec<Resolver>) {
     let mut best: Option<(SelectionKey, Flaw, Vec<Resolver>, Probed)> = None;
-    let deferred = |plan: &PartialPlan<'_>, f: &Flaw| match f {
-        Flaw::ConflictingAssertions(i, j) if order.defer_threats => {
-            (!plan.same_state_variable(*i, *j)).then_some((*i, *j))
-        }
-        _ => None,
-    };
+    let deferred = |plan: &PartialPlan<'_>, f: &Flaw| deferred_threat(plan, order, f);
     // Deferred threats are listed last. While other flaws are left, one is
     // chosen only if forced, so only that is checked (without building its
     // resolvers): the same choice, at a fraction of the cost when thousands
@@ -206,14 +201,7 @@ fn select(
             .iter()
             .map(|r| penalty(plan, hierarchical, r) == 0)
             .collect();
-        let (class, start) = match f {
-            _ if deferred(plan, f).is_some() => (5, 0),
-            Flaw::ConflictingAssertions(..) => (1, 0),
-            Flaw::UnsupportedAssertion(_) if order.goals_first => (2, 0),
-            Flaw::UnsupportedAssertion(a) if order.goals_by_time => (3, plan.earliest_need(*a)),
-            Flaw::UnrefinedTask(t) => (3, plan.earliest_start(*t)),
-            _ => (4, 0),
-        };
+        let (class, start) = flaw_class(plan, order, f);
         // With exact counts each candidate is applied to be counted, but
         // only as far as the count can still matter: a flaw whose class and
         // start rank after the best one's is chosen only if forced, so two
@@ -260,6 +248,30 @@ fn select(
         .map(|(r, _)| r)
         .collect();
     (f, rs)
+}
+
+/// The pair of a threat that [`select`] defers in `order`: one between
+/// assertions on the same state variable only for some values of their
+/// arguments.
+fn deferred_threat(plan: &PartialPlan<'_>, order: FlawOrder, f: &Flaw) -> Option<(usize, usize)> {
+    match f {
+        Flaw::ConflictingAssertions(i, j) if order.defer_threats => {
+            (!plan.same_state_variable(*i, *j)).then_some((*i, *j))
+        }
+        _ => None,
+    }
+}
+
+/// The class and start of [`SelectionKey`] for a flaw that is not forced.
+fn flaw_class(plan: &PartialPlan<'_>, order: FlawOrder, f: &Flaw) -> (u8, i64) {
+    match f {
+        _ if deferred_threat(plan, order, f).is_some() => (5, 0),
+        Flaw::ConflictingAssertions(..) => (1, 0),
+        Flaw::UnsupportedAssertion(_) if order.goals_first => (2, 0),
+        Flaw::UnsupportedAssertion(a) if order.goals_by_time => (3, plan.earliest_need(*a)),
+        Flaw::UnrefinedTask(t) => (3, plan.earliest_start(*t)),
+        _ => (4, 0),
+    }
 }
 
 /// Per candidate resolver of a flaw, whether [`PartialPlan::viable`] found
@@ -949,12 +961,7 @@ action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
         hierarchical: bool,
         order: FlawOrder,
     ) -> (Flaw, Vec<Resolver>) {
-        let deferred = |plan: &PartialPlan<'_>, f: &Flaw| match f {
-            Flaw::ConflictingAssertions(i, j) if order.defer_threats => {
-                (!plan.same_state_variable(*i, *j)).then_some((*i, *j))
-            }
-            _ => None,
-        };
+        let deferred = |plan: &PartialPlan<'_>, f: &Flaw| deferred_threat(plan, order, f);
         let only_deferred = flaws.first().is_some_and(|f| deferred(plan, f).is_some());
         let mut best: Option<(SelectionKey, Flaw, Vec<Resolver>)> = None;
         for f in flaws {
@@ -972,14 +979,10 @@ action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
                 .iter()
                 .filter(|r| penalty(plan, hierarchical, r) == 0)
                 .count();
-            let (class, start) = match f {
-                _ if n <= 1 => (0, 0),
-                _ if deferred(plan, f).is_some() => (5, 0),
-                Flaw::ConflictingAssertions(..) => (1, 0),
-                Flaw::UnsupportedAssertion(_) if order.goals_first => (2, 0),
-                Flaw::UnsupportedAssertion(a) if order.goals_by_time => (3, plan.earliest_need(*a)),
-                Flaw::UnrefinedTask(t) => (3, plan.earliest_start(*t)),
-                _ => (4, 0),
+            let (class, start) = if n <= 1 {
+                (0, 0)
+            } else {
+                flaw_class(plan, order, f)
             };
             let key = (class, start, n);
             if best.as_ref().is_none_or(|(k, ..)| key < *k) {
