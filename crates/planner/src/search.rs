@@ -911,6 +911,44 @@ action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
         assert_eq!(counted, vec![candidates[1].clone()]);
     }
 
+    /// A pair's cached separation disjuncts survive the undoing of its
+    /// assertions, but are used only for the assertions they were computed
+    /// for: after another resolver puts another assertion at the same index,
+    /// and after the first is re-applied, they are those computed afresh.
+    #[test]
+    fn cached_separations_follow_the_assertion_at_their_index() {
+        let m = model(THERE_AND_BACK);
+        let mut plan = phi0(&m);
+        let goal = plan
+            .flaws()
+            .into_iter()
+            .find(|f| plan.resolvers(f).len() == 2)
+            .expect("the goal at 30 has two candidates");
+        let candidates = plan.resolvers(&goal);
+        let first_new = plan.assertions().len();
+        let mut seen = Vec::new();
+        for r in [&candidates[0], &candidates[1], &candidates[0]] {
+            assert!(plan.apply(r));
+            let n = plan.assertions().len();
+            assert!(n > first_new, "{r:?} adds an assertion");
+            for j in first_new..n {
+                for i in 0..j {
+                    let fresh = chronicle::separation_constraints(
+                        &plan.assertions()[i].assertion,
+                        &plan.assertions()[j].assertion,
+                    );
+                    let cached = plan.raw_separations(i, j).map(|d| d.to_vec());
+                    assert_eq!(cached, fresh, "{r:?}: pair ({i}, {j})");
+                }
+            }
+            seen.push(plan.assertions()[first_new].assertion.clone());
+            plan.undo();
+        }
+        // The two resolvers put different assertions at the same index.
+        assert_ne!(seen[0], seen[1]);
+        assert_eq!(seen[0], seen[2]);
+    }
+
     /// The nodes `member` alone expands to solve `model`, within `budget`.
     fn nodes_alone(model: &Model, member: Member, budget: u64) -> Option<u64> {
         let config = PlannerConfig::default();
