@@ -949,6 +949,59 @@ action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
         assert_eq!(seen[0], seen[2]);
     }
 
+    /// The two methods of `visit` add two assertions each: the first
+    /// differ, the second are the same.
+    const TWO_WAYS: &str = "
+type Room;
+instance Room a, b;
+fluent Room loc;
+action visit() {
+  :decomposition { [start] loc == a; [end] loc == b; };
+  :decomposition { [start] loc == b; [end] loc == b; };
+};
+[start] loc := a;
+[0, 10] visit();
+";
+
+    /// When a resolver re-creates the same assertion at an index after a
+    /// different one at an earlier index, the pair of the two is computed
+    /// afresh: the earlier index's stamp has changed.
+    #[test]
+    fn cached_separations_follow_the_earlier_assertion_of_the_pair() {
+        let m = model(TWO_WAYS);
+        let mut plan = phi0(&m);
+        let task = plan.flaws().into_iter().next().expect("the task of φ0");
+        let methods = plan.resolvers(&task);
+        assert_eq!(methods.len(), 2);
+        let first_new = plan.assertions().len();
+        let mut added = Vec::new();
+        for r in &methods {
+            assert!(plan.apply(r));
+            let n = plan.assertions().len();
+            for j in first_new..n {
+                for i in 0..j {
+                    let fresh = chronicle::separation_constraints(
+                        &plan.assertions()[i].assertion,
+                        &plan.assertions()[j].assertion,
+                    );
+                    let cached = plan.raw_separations(i, j).map(|d| d.to_vec());
+                    assert_eq!(cached, fresh, "{r:?}: pair ({i}, {j})");
+                }
+            }
+            added.push(
+                plan.assertions()[first_new..]
+                    .iter()
+                    .map(|a| a.assertion.clone())
+                    .collect::<Vec<_>>(),
+            );
+            plan.undo();
+        }
+        let (one, other) = (&added[0], &added[1]);
+        assert_eq!(one.len(), 2, "{one:?}");
+        assert_ne!(one[0], other[0]);
+        assert_eq!(one[1], other[1]);
+    }
+
     /// The nodes `member` alone expands to solve `model`, within `budget`.
     fn nodes_alone(model: &Model, member: Member, budget: u64) -> Option<u64> {
         let config = PlannerConfig::default();
