@@ -911,6 +911,25 @@ action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
         assert_eq!(counted, vec![candidates[1].clone()]);
     }
 
+    /// Every pair with an assertion from `first_new` on has the cached
+    /// disjuncts `separation_constraints` computes afresh.
+    fn assert_cached_separations_are_fresh(
+        plan: &mut PartialPlan<'_>,
+        first_new: usize,
+        r: &Resolver,
+    ) {
+        for j in first_new..plan.assertions().len() {
+            for i in 0..j {
+                let fresh = chronicle::separation_constraints(
+                    &plan.assertions()[i].assertion,
+                    &plan.assertions()[j].assertion,
+                );
+                let cached = plan.raw_separations(i, j).map(|d| d.to_vec());
+                assert_eq!(cached, fresh, "{r:?}: pair ({i}, {j})");
+            }
+        }
+    }
+
     /// A pair's cached separation disjuncts survive the undoing of its
     /// assertions, but are used only for the assertions they were computed
     /// for: after another resolver puts another assertion at the same index,
@@ -929,18 +948,11 @@ action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
         let mut seen = Vec::new();
         for r in [&candidates[0], &candidates[1], &candidates[0]] {
             assert!(plan.apply(r));
-            let n = plan.assertions().len();
-            assert!(n > first_new, "{r:?} adds an assertion");
-            for j in first_new..n {
-                for i in 0..j {
-                    let fresh = chronicle::separation_constraints(
-                        &plan.assertions()[i].assertion,
-                        &plan.assertions()[j].assertion,
-                    );
-                    let cached = plan.raw_separations(i, j).map(|d| d.to_vec());
-                    assert_eq!(cached, fresh, "{r:?}: pair ({i}, {j})");
-                }
-            }
+            assert!(
+                plan.assertions().len() > first_new,
+                "{r:?} adds an assertion"
+            );
+            assert_cached_separations_are_fresh(&mut plan, first_new, r);
             seen.push(plan.assertions()[first_new].assertion.clone());
             plan.undo();
         }
@@ -977,17 +989,7 @@ action visit() {
         let mut added = Vec::new();
         for r in &methods {
             assert!(plan.apply(r));
-            let n = plan.assertions().len();
-            for j in first_new..n {
-                for i in 0..j {
-                    let fresh = chronicle::separation_constraints(
-                        &plan.assertions()[i].assertion,
-                        &plan.assertions()[j].assertion,
-                    );
-                    let cached = plan.raw_separations(i, j).map(|d| d.to_vec());
-                    assert_eq!(cached, fresh, "{r:?}: pair ({i}, {j})");
-                }
-            }
+            assert_cached_separations_are_fresh(&mut plan, first_new, r);
             added.push(
                 plan.assertions()[first_new..]
                     .iter()
