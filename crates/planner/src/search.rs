@@ -181,7 +181,7 @@ fn select(
     hierarchical: bool,
     order: FlawOrder,
 ) -> (Flaw, Vec<Resolver>) {
-    let mut best: Option<(SelectionKey, Flaw, Vec<Resolver>, Probed)> = None;
+    let mut best: Option<(SelectionKey, Flaw, Vec<Resolver>, Option<Probed>)> = None;
     let deferred = |plan: &PartialPlan<'_>, f: &Flaw| deferred_threat(plan, order, f);
     // Deferred threats are listed last. While other flaws are left, one is
     // chosen only if forced, so only that is checked (without building its
@@ -197,56 +197,60 @@ fn select(
         }
         let rs = plan.resolvers(f);
         // Penalised resolvers do not count (see `MOTIVATED_INSERTION_PENALTY`).
-        let counted: Vec<bool> = rs
-            .iter()
-            .map(|r| penalty(plan, hierarchical, r) == 0)
-            .collect();
-        let (class, start) = flaw_class(plan, order, f);
+        let counted = |plan: &PartialPlan<'_>, r: &Resolver| penalty(plan, hierarchical, r) == 0;
         // With exact counts each candidate is applied to be counted, but
         // only as far as the count can still matter: a flaw whose class and
         // start rank after the best one's is chosen only if forced, so two
         // viable resolvers settle it; with the same class and start, as
         // many as the best one has.
-        let mut viable: Probed = vec![None; rs.len()];
-        let n = if order.exact_counts && rs.len() > 1 {
+        let (n, probed) = if order.exact_counts && rs.len() > 1 {
+            let (class, start) = flaw_class(plan, order, f);
             let limit = match &best {
                 Some(((bc, bs, _), ..)) if (class, start) > (*bc, *bs) => 2,
                 Some(((bc, bs, bn), ..)) if (class, start) == (*bc, *bs) => (*bn).max(2),
                 _ => usize::MAX,
             };
+            let mut probed: Probed = vec![None; rs.len()];
             let mut n = 0;
             for (k, r) in rs.iter().enumerate() {
                 if n == limit {
                     break;
                 }
-                if counted[k] {
+                if counted(plan, r) {
                     let v = plan.viable(r);
-                    viable[k] = Some(v);
+                    probed[k] = Some(v);
                     n += usize::from(v);
                 }
             }
-            n
+            (n, Some(probed))
         } else {
-            viable.fill(Some(true));
-            counted.iter().filter(|&&c| c).count()
+            (rs.iter().filter(|r| counted(plan, r)).count(), None)
         };
-        let key = if n <= 1 { (0, 0, n) } else { (class, start, n) };
+        let key = if n <= 1 {
+            (0, 0, n)
+        } else {
+            let (class, start) = flaw_class(plan, order, f);
+            (class, start, n)
+        };
         if best.as_ref().is_none_or(|(k, ..)| key < *k) {
-            best = Some((key, f.clone(), rs, viable));
+            best = Some((key, f.clone(), rs, probed));
         }
         if n <= 1 {
             break;
         }
     }
-    let (_, f, rs, viable) = best.expect("select is called with at least one flaw");
-    // The chosen flaw's candidates not probed yet (its penalised ones) are
-    // probed now: its children are the viable ones.
-    let rs = rs
-        .into_iter()
-        .zip(viable)
-        .filter(|(r, v)| v.unwrap_or_else(|| plan.viable(r)))
-        .map(|(r, _)| r)
-        .collect();
+    let (_, f, rs, probed) = best.expect("select is called with at least one flaw");
+    // With exact counts, the chosen flaw's candidates not probed yet (its
+    // penalised ones) are probed now: its children are the viable ones.
+    let rs = match probed {
+        None => rs,
+        Some(probed) => rs
+            .into_iter()
+            .zip(probed)
+            .filter(|(r, v)| v.unwrap_or_else(|| plan.viable(r)))
+            .map(|(r, _)| r)
+            .collect(),
+    };
     (f, rs)
 }
 
@@ -275,7 +279,7 @@ fn flaw_class(plan: &PartialPlan<'_>, order: FlawOrder, f: &Flaw) -> (u8, i64) {
 }
 
 /// Per candidate resolver of a flaw, whether [`PartialPlan::viable`] found
-/// it viable; `None` where [`select`] did not probe it.
+/// it viable; `None` where [`select`] did not probe it (exact counts only).
 type Probed = Vec<Option<bool>>;
 
 /// How [`select`] ranks a flaw, least first: its class (forced, threat,
@@ -1095,7 +1099,8 @@ action visit() {
     /// same as when every candidate is probed.
     #[test]
     fn exact_counts_stop_early_and_choose_as_probing_every_candidate() {
-        // Random walks in race grow hundreds of flaws past 30 steps.
+        // A random walk in race had over 300 flaws by step 60, at 0.2 s a
+        // step in a debug build.
         for (folder, domain, problem, order, steps) in [
             (
                 "docks",
