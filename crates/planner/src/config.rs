@@ -24,9 +24,10 @@ pub enum Strategy {
     /// [`Ranking::Portfolio`], a problem with a task network has h_add
     /// best-first in the usual flaw order, open-flaws best-first with open
     /// goals ranked with the tasks by time, h_add best-first with open goals
-    /// before tasks, the h_add dive, a bounded h_add dive with open goals
-    /// before tasks, and h_add best-first counting resolvers exactly (each
-    /// candidate applied), on quarter turns; a flat problem has h_add
+    /// before tasks and task costs ([`Ranking::HAddTasks`]), the h_add
+    /// dive, a bounded h_add dive with open goals before tasks, and h_add
+    /// best-first counting resolvers exactly (each candidate applied), on
+    /// quarter turns; a flat problem has h_add
     /// best-first, open flaws at weights 1 and 2, h_add at weight 1, the
     /// h_add dive, an h_add dive that does not defer threats, and, on quarter
     /// turns, h_add best-first with open goals ranked by time and h_add at
@@ -41,6 +42,13 @@ pub enum Ranking {
     /// `h` = the h_add cost of the open goals (relaxed reachability over
     /// ground actions) plus the unrefined tasks.
     HAdd,
+    /// `h` = the h_add cost of the open goals plus, for each unrefined
+    /// task, the cost of its cheapest ground refinement: one plus the h_add
+    /// costs of its conditions plus its subtasks' costs (a fixpoint over the
+    /// ground methods and primitive actions). Where methods cannot be
+    /// grounded (the grounding cap), each task counts one, as with
+    /// [`Ranking::HAdd`].
+    HAddTasks,
     /// `h` = the number of open goals plus the unrefined tasks.
     OpenFlaws,
     /// Both rankings, each with its own search, interleaved; the first

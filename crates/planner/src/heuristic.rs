@@ -5,6 +5,13 @@
 //! constraint on each action instance's parameters) and rank partial plans by
 //! the h_add cost of their open goals plus their unrefined tasks.
 //!
+//! Tasks get costs too ([`task_costs`]): the methods are grounded the same
+//! way, and a ground task costs what its cheapest ground refinement brings
+//! in (its conditions' h_add costs and its subtasks' costs, plus one), so
+//! that a search can tell a task's methods apart by what refining the task
+//! leaves to do. A task that no refinement can achieve (a recursion with
+//! no way out, a method condition that is unreachable) prunes the plan.
+//!
 //! The relaxation is temporal: an effect of an action needs only the
 //! conditions that the action's own constraints place strictly before the
 //! effect's value appears (a condition that may come after it, such as a
@@ -14,12 +21,15 @@
 //!
 //! Grounding is capped ([`MAX_GROUND_ACTIONS`] ground actions,
 //! [`MAX_GROUNDING_TRIES`] values tried); beyond it the heuristic falls
-//! back to counting open goals and tasks, with no pruning.
+//! back to counting open goals and tasks, with no pruning. The methods are
+//! grounded within what the actions left of the cap; beyond it, tasks count
+//! one each.
 
 use std::collections::HashMap;
 
 use chronicle::{Chronicle, Constraint, Delay, Model, TemporalConstraint, Term, Time};
 
+use crate::Ranking;
 use crate::bindings::{Arg, Domain, Values};
 use crate::state::PartialPlan;
 
@@ -144,6 +154,126 @@ pub(crate) struct Reachability {
     /// Per action template: the reachable groundings of its parameters
     /// (`None` for non-primitive templates).
     pub(crate) groundings: Vec<Option<Vec<Vec<u32>>>>,
+    /// Per task: the cost of each ground task that some refinement can
+    /// achieve, by its argument values (see [`task_costs`]); `None` when
+    /// grounding the methods was capped.
+    tasks: Option<Vec<HashMap<Vec<u32>, u64>>>,
+}
+
+/// A ground refinement of a ground task: the task (its index among the
+/// ground tasks), the h_add costs of the refinement's conditions summed,
+/// and its ground subtasks.
+type GroundRefinement = (usize, u64, Vec<usize>);
+
+/// The cost of every ground task of `model` that a refinement can achieve:
+/// the least, over its ground refinements (a primitive action of the task,
+/// or a method), of one plus the h_add costs of the refinement's conditions
+/// plus the costs of its subtasks, by a fixpoint over the ground
+/// refinements (the least one: a recursive task costs what its cheapest
+/// finite refinement tree does). It is what the heuristic adds for an
+/// unrefined task instead of one, so that the methods of a task, and the
+/// tasks of the ground methods, are told apart by what refining them
+/// brings in. `None` when grounding the methods exceeds `budget` or meets a
+/// value outside the universe.
+fn task_costs(
+    model: &Model,
+    values: &Values,
+    method_domains: &[Vec<Domain>],
+    condition_cost: &dyn Fn(&Fluent) -> u64,
+    primitive: &[(u64, usize, Vec<u32>)],
+    budget: &mut Budget,
+) -> Option<Vec<HashMap<Vec<u32>, u64>>> {
+    let mut index: HashMap<(usize, Vec<u32>), usize> = HashMap::new();
+    let ground = |task: usize, args: Vec<u32>, index: &mut HashMap<(usize, Vec<u32>), usize>| {
+        let n = index.len();
+        *index.entry((task, args)).or_insert(n)
+    };
+    let mut refinements: Vec<GroundRefinement> = Vec::new();
+    for (fixed, task, args) in primitive {
+        let t = ground(*task, args.clone(), &mut index);
+        refinements.push((t, *fixed, Vec::new()));
+    }
+    for (m, method) in model.methods().iter().enumerate() {
+        let ch = &method.chronicle;
+        let mut failed = false;
+        let complete =
+            ground_chronicle(model, values, ch, &method_domains[m], budget, &mut |vals| {
+                let term = |t: Term| match t {
+                    Term::Var(v) => Some(vals[v.index()]),
+                    Term::Value(x) => values.universe.index(x),
+                };
+                let args: Option<Vec<u32>> = method
+                    .parameters
+                    .iter()
+                    .map(|&p| term(Term::Var(p)))
+                    .collect();
+                let fluent = |a: &chronicle::TemporalAssertion, v: Term| -> Option<Fluent> {
+                    let args: Option<Vec<u32>> =
+                        a.state_variable.args.iter().map(|&t| term(t)).collect();
+                    Some((a.state_variable.state_variable.index(), args?, term(v)?))
+                };
+                let mut fixed = 0u64;
+                for a in &ch.assertions {
+                    let Some(v) = a.start_value() else { continue };
+                    let Some(f) = fluent(a, v) else {
+                        failed = true;
+                        return;
+                    };
+                    let c = condition_cost(&f);
+                    if c == u64::MAX {
+                        return;
+                    }
+                    fixed = fixed.saturating_add(c).min(MAX_COST);
+                }
+                let mut subs = Vec::with_capacity(ch.tasks.len());
+                for sub in &ch.tasks {
+                    let Some(sargs) = sub
+                        .args
+                        .iter()
+                        .map(|&t| term(t))
+                        .collect::<Option<Vec<u32>>>()
+                    else {
+                        failed = true;
+                        return;
+                    };
+                    subs.push(ground(sub.task.index(), sargs, &mut index));
+                }
+                let Some(args) = args else {
+                    failed = true;
+                    return;
+                };
+                let t = ground(method.task.index(), args, &mut index);
+                refinements.push((t, fixed, subs));
+            });
+        if !complete || failed {
+            return None;
+        }
+    }
+    let mut cost = vec![u64::MAX; index.len()];
+    loop {
+        let mut changed = false;
+        for (t, fixed, subs) in &refinements {
+            let c = subs.iter().try_fold(fixed.saturating_add(1), |c, &s| {
+                (cost[s] != u64::MAX).then(|| c.saturating_add(cost[s]).min(MAX_COST))
+            });
+            if let Some(c) = c
+                && c < cost[*t]
+            {
+                cost[*t] = c;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    let mut tasks = vec![HashMap::new(); model.tasks().len()];
+    for ((task, args), t) in index {
+        if cost[t] != u64::MAX {
+            tasks[task].insert(args, cost[t]);
+        }
+    }
+    Some(tasks)
 }
 
 /// Enumerates the assignments of `domains` that satisfy the binding
@@ -303,6 +433,7 @@ impl Reachability {
         model: &Model,
         values: &Values,
         action_domains: &[Vec<Domain>],
+        method_domains: &[Vec<Domain>],
     ) -> Option<Reachability> {
         let nsv = model.state_variables().len();
         let mut uncovered = vec![false; nsv];
@@ -440,9 +571,9 @@ impl Reachability {
             }
         }
         let mut fluents = vec![Vec::new(); nsv];
-        for ((sv, args, v), f) in index {
+        for ((sv, args, v), &f) in &index {
             if cost[f] != u64::MAX {
-                fluents[sv].push((args, v, cost[f]));
+                fluents[*sv].push((args.clone(), *v, cost[f]));
             }
         }
         let mut groundings: Vec<Option<Vec<Vec<u32>>>> = model
@@ -455,21 +586,47 @@ impl Reachability {
                     .map(|_| Vec::new())
             })
             .collect();
-        for (pre, _, i, params) in actions {
+        for (pre, _, i, params) in &actions {
             if pre.iter().all(|&p| cost[p] != u64::MAX)
-                && let Some(rows) = &mut groundings[i]
+                && let Some(rows) = &mut groundings[*i]
             {
-                rows.push(params);
+                rows.push(params.clone());
             }
         }
         for rows in groundings.iter_mut().flatten() {
             rows.sort_unstable();
             rows.dedup();
         }
+        let condition_cost = |f: &Fluent| {
+            if uncovered[f.0] {
+                0
+            } else {
+                index.get(f).map_or(u64::MAX, |&k| cost[k])
+            }
+        };
+        let primitive: Vec<(u64, usize, Vec<u32>)> = actions
+            .iter()
+            .filter(|(pre, ..)| pre.iter().all(|&p| cost[p] != u64::MAX))
+            .map(|(pre, _, i, params)| {
+                let fixed = pre
+                    .iter()
+                    .fold(0u64, |c, &p| c.saturating_add(cost[p]).min(MAX_COST));
+                (fixed, model.actions()[*i].task.index(), params.clone())
+            })
+            .collect();
+        let tasks = task_costs(
+            model,
+            values,
+            method_domains,
+            &condition_cost,
+            &primitive,
+            &mut budget,
+        );
         Some(Reachability {
             fluents,
             uncovered,
             groundings,
+            tasks,
         })
     }
 }
@@ -477,11 +634,14 @@ impl Reachability {
 impl PartialPlan<'_> {
     /// The heuristic estimate of a partial plan: the h_add cost of each open
     /// goal (the cheapest reachable ground fluent it may match) plus one per
-    /// unrefined task and unmotivated action. `None` when an open goal
-    /// matches no reachable fluent: no refinement can support it.
+    /// unrefined task and unmotivated action; with [`Ranking::HAddTasks`],
+    /// an unrefined task adds the least cost of the ground tasks it may
+    /// match ([`task_costs`]) instead of one. `None` when an open goal
+    /// matches no reachable fluent, or such a task no ground task that a
+    /// refinement achieves: no refinement can support or refine it.
     pub fn heuristic(&self) -> Option<u64> {
         let model = self.prep.model;
-        let h_add = self.ranking == crate::Ranking::HAdd;
+        let h_add = matches!(self.ranking, Ranking::HAdd | Ranking::HAddTasks);
         let mut h: u64 = 0;
         for a in self
             .assertions
@@ -525,7 +685,41 @@ impl PartialPlan<'_> {
                 h += best;
             }
         }
-        h += self.tasks.iter().filter(|t| t.refined_by.is_none()).count() as u64;
+        let task_costs = self
+            .prep
+            .reach
+            .as_ref()
+            .and_then(|r| r.tasks.as_ref())
+            .filter(|_| self.ranking == Ranking::HAddTasks);
+        for t in self.tasks.iter().filter(|t| t.refined_by.is_none()) {
+            let Some(costs) = task_costs else {
+                h += 1;
+                continue;
+            };
+            let costs = &costs[t.task.task.index()];
+            let args: Vec<Arg> = t.task.args.iter().map(|&a| self.arg(a)).collect();
+            let bound: Option<Vec<u32>> = args
+                .iter()
+                .map(|&a| match a {
+                    Arg::Val(x) => Some(x),
+                    Arg::Var(v) => self.bindings.domain(v).singleton(),
+                })
+                .collect();
+            let best = match bound {
+                Some(vals) => *costs.get(&vals)?,
+                None => costs
+                    .iter()
+                    .filter(|(ta, _)| {
+                        ta.iter().zip(&args).all(|(&x, &a)| match a {
+                            Arg::Val(y) => x == y,
+                            Arg::Var(v) => self.bindings.domain(v).contains(x),
+                        })
+                    })
+                    .map(|(_, &c)| c)
+                    .min()?,
+            };
+            h = h.saturating_add(best);
+        }
         h += self
             .instances
             .iter()
@@ -588,5 +782,86 @@ mod tests {
             .collect();
         let table = [1, 2, 3, 4, 5, 6, 7, 8, 5000];
         assert_eq!(durations, table.map(Some));
+    }
+
+    /// A walk along `next` from `a`: `go` needs to be where it starts, and
+    /// `walk(y)` is done at `a` or walks to the place before `y` first;
+    /// `spin` only refines into itself.
+    const WALKS: &str = "
+        type Loc;
+        instance Loc a, b, c;
+        fluent Loc at;
+        constant boolean next(Loc x, Loc y);
+        next(a, b) := true; next(b, c) := true;
+        next(a, a) := false; next(a, c) := false; next(b, a) := false;
+        next(b, b) := false; next(c, a) := false; next(c, b) := false;
+        next(c, c) := false;
+        action go(Loc x, Loc y) { next(x, y); [all] at == x :-> y; };
+        action walk(Loc y) {
+          :decomposition { y == a; };
+          :decomposition {
+            constant Loc x;
+            next(x, y);
+            [all] contains { s1 : walk(x); s2 : go(x, y); };
+            end(s1) <= start(s2);
+          };
+        };
+        action spin(Loc y) {
+          :decomposition { [all] contains { s : spin(y); }; };
+        };
+        [start] at := a;
+    ";
+
+    /// Ground task costs are the least fixpoint: `go(x, y)` costs one plus
+    /// `at == x`'s h_add cost (`at = b` costs 1, `at = c` 2), `walk(a)` is
+    /// its first method (1), `walk(b)` = 1 + walk(a) + go(a, b) = 3 and
+    /// `walk(c)` = 1 + walk(b) + go(b, c) = 6; a `go` off `next` and every
+    /// `spin` have no refinement, so no cost.
+    #[test]
+    fn task_costs_are_the_cheapest_refinement_tree() {
+        let m = model(WALKS);
+        let prep = crate::state::Prepared::new(&m).expect("supported");
+        let reach = prep.reach.as_ref().expect("grounded");
+        let costs = reach.tasks.as_ref().expect("methods grounded");
+        let value = |name: &str| {
+            let object = m.object_by_name(name).expect("an instance");
+            prep.values
+                .universe
+                .index(chronicle::Value::Object(object))
+                .expect("in the universe")
+        };
+        let cost = |task: &str, args: &[&str]| {
+            let t = m.task_by_name(task).expect("a task");
+            let args: Vec<u32> = args.iter().map(|a| value(a)).collect();
+            costs[t.index()].get(&args).copied()
+        };
+        assert_eq!(cost("go", &["a", "b"]), Some(1));
+        assert_eq!(cost("go", &["b", "c"]), Some(2));
+        assert_eq!(cost("go", &["a", "c"]), None);
+        assert_eq!(cost("walk", &["a"]), Some(1));
+        assert_eq!(cost("walk", &["b"]), Some(3));
+        assert_eq!(cost("walk", &["c"]), Some(6));
+        for y in ["a", "b", "c"] {
+            assert_eq!(cost("spin", &[y]), None);
+        }
+    }
+
+    /// The heuristic of φ0 with one task: one for the task with plain h_add,
+    /// the task's cost with task costs, and no estimate (the plan is
+    /// pruned) for a task no refinement achieves.
+    #[test]
+    fn a_task_counts_its_cost_and_an_unachievable_one_prunes() {
+        let heuristic = |task: &str, ranking: Ranking| {
+            let m = model(&format!("{WALKS} [0, 100] {task};"));
+            let mut plan = PartialPlan::new(&m, crate::Controllability::None)
+                .expect("supported")
+                .expect("consistent");
+            plan.set_ranking(ranking);
+            plan.heuristic()
+        };
+        assert_eq!(heuristic("walk(c)", Ranking::HAdd), Some(1));
+        assert_eq!(heuristic("walk(c)", Ranking::HAddTasks), Some(6));
+        assert_eq!(heuristic("spin(b)", Ranking::HAdd), Some(1));
+        assert_eq!(heuristic("spin(b)", Ranking::HAddTasks), None);
     }
 }

@@ -76,6 +76,10 @@
 //!   partial plan with an open goal no reachable fluent matches. The
 //!   relaxation is temporal (an effect needs only the conditions its action
 //!   places strictly before it), so required concurrency stays reachable.
+//!   The methods are grounded too, and a ground task costs its cheapest
+//!   refinement: one plus its conditions' h_add costs plus its subtasks'
+//!   costs, a least fixpoint ([`Ranking::HAddTasks`] counts an open task at
+//!   that cost, and a task with none prunes the plan).
 //! - **Ranking and strategy**: h_add of the open goals ([`Ranking::HAdd`])
 //!   and the count of open goals and tasks ([`Ranking::OpenFlaws`]) solve
 //!   different problems of FAPE's corpus, and so do best-first search and

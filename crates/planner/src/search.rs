@@ -602,6 +602,19 @@ impl Member {
 ///   and p06 and brackets.2 gained; dwr.5 (29 s at 60 s, 4.4 s before),
 ///   handover-hier.3b and satellite_ipc8-hier p04 (25 s each at 60 s, 41 and 42
 ///   s before) take longer than 20 s.
+/// - with a task network, the goals-first h_add best-first search counts
+///   each unrefined task at the cost of its cheapest ground refinement
+///   ([`Ranking::HAddTasks`]) instead of one. Alone at 10 s on the 85
+///   problems of the 141 whose domain has methods, that search solves 36
+///   instead of 33, none lost: race move_obj2 (1.5 s) and move_obj2b
+///   (0.43 s), which no search solved in 60 s, and logistics-hier p04-0
+///   (1.6 s); springdoor door.1 and door.2 take 0.02 s instead of 2.4 and
+///   6.7 s. Task costs lose problems that FAPE solves in the other searches:
+///   dwr.5 in the usual h_add best-first search (alone at 10 s, 39 solved
+///   instead of 37, dwr.5 lost) and in the exact-counts search (42 instead of
+///   43); in the two dives, logistics-hier p05-0, satellite_ipc8-hier p03 and
+///   p05 and blocks full-hier p05-1 (none solved in 20 s; 0.04 to 2.6 s with
+///   one per task).
 /// - without one, the open-flaws dive gives way to an h_add dive that does
 ///   not defer threats, which solves satellite_ipc4_timewindows p04 in
 ///   208 nodes (0.12 s) where
@@ -661,7 +674,7 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
                 best_first(Ranking::HAdd),
                 Member::new(Strategy::BestFirst, Ranking::OpenFlaws, goals_by_time),
                 dive(FlawOrder::DEFAULT),
-                Member::new(Strategy::BestFirst, Ranking::HAdd, goals_first),
+                Member::new(Strategy::BestFirst, Ranking::HAddTasks, goals_first),
                 Member {
                     bounded: true,
                     ..dive(FlawOrder {
@@ -705,6 +718,7 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
     let rankings: &[Ranking] = match config.ranking {
         Ranking::Portfolio => &[Ranking::HAdd, Ranking::OpenFlaws],
         Ranking::HAdd => &[Ranking::HAdd],
+        Ranking::HAddTasks => &[Ranking::HAddTasks],
         Ranking::OpenFlaws => &[Ranking::OpenFlaws],
     };
     strategies
@@ -1048,6 +1062,27 @@ action visit() {
         let counted = nodes_alone(&m, exact, budget);
         assert!(counted.is_some(), "exact counts: {counted:?}");
         assert_eq!(nodes_alone(&m, usual, budget), None);
+    }
+
+    /// springdoor door.1: h_add best-first with goals first alone solves it
+    /// in 172 nodes with task costs, in 17 332 with one per task (measured
+    /// in release).
+    #[test]
+    fn task_costs_solve_springdoor_door_1_in_far_fewer_nodes() {
+        let m = crate::flaws::tests::corpus_model("springdoor", "door.dom.anml", "door.1.pb.anml");
+        let goals_first = FlawOrder {
+            goals_first: true,
+            ..FlawOrder::DEFAULT
+        };
+        let one_per_task = Member::new(Strategy::BestFirst, Ranking::HAdd, goals_first);
+        let task_costs = Member {
+            ranking: Ranking::HAddTasks,
+            ..one_per_task
+        };
+        let budget = 2_000;
+        let costed = nodes_alone(&m, task_costs, budget);
+        assert!(costed.is_some(), "task costs: {costed:?}");
+        assert_eq!(nodes_alone(&m, one_per_task, budget), None);
     }
 
     /// [`select`] with exact counts as first written: every candidate of

@@ -312,13 +312,14 @@ impl<'m> Prepared<'m> {
             .iter()
             .map(|a| domains(&a.chronicle))
             .collect::<Result<_, _>>()?;
-        let method_domains = model
+        let method_domains: Vec<Vec<Domain>> = model
             .methods()
             .iter()
             .map(|m| domains(&m.chronicle))
             .collect::<Result<_, _>>()?;
         let problem_domains = domains(model.problem())?;
-        let reach = crate::heuristic::Reachability::new(model, &values, &action_domains);
+        let reach =
+            crate::heuristic::Reachability::new(model, &values, &action_domains, &method_domains);
         let mut reachable_table = vec![None; model.actions().len()];
         if let Some(r) = &reach {
             for (i, rows) in r.groundings.iter().enumerate() {
