@@ -59,6 +59,14 @@ struct Budget {
 /// capped costs and weigh them.
 const MAX_COST: u64 = 1 << 40;
 
+/// `start` plus `costs`, capped at [`MAX_COST`]; `None` when a cost is
+/// `u64::MAX` (unreachable).
+fn capped_sum(start: u64, costs: impl IntoIterator<Item = u64>) -> Option<u64> {
+    costs.into_iter().try_fold(start.min(MAX_COST), |c, x| {
+        (x != u64::MAX).then(|| c.saturating_add(x).min(MAX_COST))
+    })
+}
+
 /// A ground fluent: state variable, argument values, value (value indices).
 type Fluent = (usize, Vec<u32>, u32);
 
@@ -253,9 +261,7 @@ fn task_costs(
     loop {
         let mut changed = false;
         for (t, fixed, subs) in &refinements {
-            let c = subs.iter().try_fold(fixed.saturating_add(1), |c, &s| {
-                (cost[s] != u64::MAX).then(|| c.saturating_add(cost[s]).min(MAX_COST))
-            });
+            let c = capped_sum(fixed.saturating_add(1), subs.iter().map(|&s| cost[s]));
             if let Some(c) = c
                 && c < cost[*t]
             {
@@ -554,10 +560,7 @@ impl Reachability {
             let mut changed = false;
             for (pre, eff, _, _) in &actions {
                 for (e, needed) in eff {
-                    let c = needed.iter().try_fold(1u64, |c, &p| {
-                        let cp = cost[pre[p]];
-                        (cp != u64::MAX).then(|| c.saturating_add(cp).min(MAX_COST))
-                    });
+                    let c = capped_sum(1, needed.iter().map(|&p| cost[pre[p]]));
                     if let Some(c) = c
                         && c < cost[*e]
                     {
@@ -606,12 +609,9 @@ impl Reachability {
         };
         let primitive: Vec<(u64, usize, Vec<u32>)> = actions
             .iter()
-            .filter(|(pre, ..)| pre.iter().all(|&p| cost[p] != u64::MAX))
-            .map(|(pre, _, i, params)| {
-                let fixed = pre
-                    .iter()
-                    .fold(0u64, |c, &p| c.saturating_add(cost[p]).min(MAX_COST));
-                (fixed, model.actions()[*i].task.index(), params.clone())
+            .filter_map(|(pre, _, i, params)| {
+                let fixed = capped_sum(0, pre.iter().map(|&p| cost[p]))?;
+                Some((fixed, model.actions()[*i].task.index(), params.clone()))
             })
             .collect();
         let tasks = task_costs(
