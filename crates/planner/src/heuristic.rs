@@ -181,8 +181,11 @@ type GroundRefinement = (usize, u64, Vec<usize>);
 /// finite refinement tree does). It is what the heuristic adds for an
 /// unrefined task instead of one, so that the methods of a task, and the
 /// tasks of the ground methods, are told apart by what refining them
-/// brings in. `None` when grounding the methods exceeds `budget` or meets a
-/// value outside the universe.
+/// brings in. `condition_cost` is a condition fluent's h_add cost
+/// (`u64::MAX`: unreachable); `primitive` lists the reachable ground
+/// primitive actions as (their conditions' summed cost, their task, their
+/// parameters, which are the task's arguments). `None` when grounding the
+/// methods exceeds `budget` or meets a value outside the universe.
 fn task_costs(
     model: &Model,
     values: &Values,
