@@ -67,6 +67,17 @@ fn capped_sum(start: u64, costs: impl IntoIterator<Item = u64>) -> Option<u64> {
     })
 }
 
+/// Lowers `cost` to `c` if `c` is less; whether it did (a fixpoint step).
+fn lower(cost: &mut u64, c: Option<u64>) -> bool {
+    match c {
+        Some(c) if c < *cost => {
+            *cost = c;
+            true
+        }
+        _ => false,
+    }
+}
+
 /// A ground fluent: state variable, argument values, value (value indices).
 type Fluent = (usize, Vec<u32>, u32);
 
@@ -265,12 +276,7 @@ fn task_costs(
         let mut changed = false;
         for (t, fixed, subs) in &refinements {
             let c = capped_sum(fixed.saturating_add(1), subs.iter().map(|&s| cost[s]));
-            if let Some(c) = c
-                && c < cost[*t]
-            {
-                cost[*t] = c;
-                changed = true;
-            }
+            changed |= lower(&mut cost[*t], c);
         }
         if !changed {
             break;
@@ -564,12 +570,7 @@ impl Reachability {
             for (pre, eff, _, _) in &actions {
                 for (e, needed) in eff {
                     let c = capped_sum(1, needed.iter().map(|&p| cost[pre[p]]));
-                    if let Some(c) = c
-                        && c < cost[*e]
-                    {
-                        cost[*e] = c;
-                        changed = true;
-                    }
+                    changed |= lower(&mut cost[*e], c);
                 }
             }
             if !changed {
