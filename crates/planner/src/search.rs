@@ -891,11 +891,9 @@ action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
             .expect("consistent")
     }
 
-    #[test]
-    fn exact_counts_leave_out_a_link_whose_threat_nothing_can_separate() {
-        let m = model(THERE_AND_BACK);
-        let mut plan = phi0(&m);
-        // The goal at 30: φ0's `a` persisting to 30 would cross [10, 20].
+    /// The first flaw of `plan` with a causal link among its candidates, and
+    /// its candidates (in THERE_AND_BACK, the goal at 30).
+    fn goal_with_a_link_candidate(plan: &mut PartialPlan<'_>) -> (Flaw, Vec<Resolver>) {
         let goal = plan
             .flaws()
             .into_iter()
@@ -906,6 +904,15 @@ action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
             })
             .expect("the goal at 30 has a link candidate");
         let candidates = plan.resolvers(&goal);
+        (goal, candidates)
+    }
+
+    #[test]
+    fn exact_counts_leave_out_a_link_whose_threat_nothing_can_separate() {
+        let m = model(THERE_AND_BACK);
+        let mut plan = phi0(&m);
+        // The goal at 30: φ0's `a` persisting to 30 would cross [10, 20].
+        let (goal, candidates) = goal_with_a_link_candidate(&mut plan);
         assert!(
             matches!(
                 candidates.as_slice(),
@@ -956,12 +963,8 @@ action go(Room x, Room y) { duration := 5; [all] loc == x :-> y; };
     fn cached_separations_follow_the_assertion_at_their_index() {
         let m = model(THERE_AND_BACK);
         let mut plan = phi0(&m);
-        let goal = plan
-            .flaws()
-            .into_iter()
-            .find(|f| plan.resolvers(f).len() == 2)
-            .expect("the goal at 30 has two candidates");
-        let candidates = plan.resolvers(&goal);
+        let (_, candidates) = goal_with_a_link_candidate(&mut plan);
+        assert_eq!(candidates.len(), 2, "the goal at 30: {candidates:?}");
         let first_new = plan.assertions().len();
         let mut seen = Vec::new();
         for r in [&candidates[0], &candidates[1], &candidates[0]] {
