@@ -113,12 +113,15 @@ impl PartialPlan<'_> {
         // An assertion waits while an unrefined task may still bring in a
         // change of its state variable early enough to support it: its
         // supporter may come from that task's refinement. Unless goals wait,
-        // no task is looked at.
-        let open_tasks: Vec<(chronicle::TimepointId, usize)> = self
+        // no task is looked at. Waiting by arguments, a task counts only if
+        // some ground refinement of it changes the assertion's ground state
+        // variable (`task_may_change`).
+        let open_tasks: Vec<(chronicle::TimepointId, usize, usize)> = self
             .tasks
             .iter()
-            .filter(|t| self.goals_wait && t.refined_by.is_none())
-            .map(|t| (t.task.start, t.task.task.index()))
+            .enumerate()
+            .filter(|(_, t)| self.goals_wait && t.refined_by.is_none())
+            .map(|(k, t)| (t.task.start, t.task.task.index(), k))
             .collect();
         for i in 0..self.assertions.len() {
             let a = &self.assertions[i];
@@ -126,9 +129,10 @@ impl PartialPlan<'_> {
                 continue;
             }
             let (sv, needed_at) = (self.symbol(i).index(), a.assertion.start);
-            let waits = open_tasks.iter().any(|&(start, task)| {
+            let waits = open_tasks.iter().any(|&(start, task, k)| {
                 self.prep.task_change_delays[task][sv]
                     .is_some_and(|delay| self.may_follow_by(start, needed_at, delay))
+                    && (!self.goals_wait_by_arguments || self.task_may_change(k, i))
             });
             if !waits {
                 flaws.push(Flaw::UnsupportedAssertion(i));

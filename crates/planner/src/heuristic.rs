@@ -177,7 +177,42 @@ pub(crate) struct Reachability {
     /// achieve, by its argument values (see [`task_costs`]); `None` when
     /// grounding the methods was capped.
     tasks: Option<Vec<HashMap<Vec<u32>, u64>>>,
+    /// What each ground task may change (see [`TaskChanges`]); `None` when
+    /// grounding the methods was capped, or the sets would be too large.
+    changes: Option<TaskChanges>,
 }
+
+/// The ground state variables that each ground task may change: a change
+/// of a primitive action of the task or of a method of it, or one its
+/// subtasks may change, recursively (a least fixpoint over the ground
+/// refinements of [`task_costs`]). It tells an open goal whether an
+/// unrefined task may bring in its supporter.
+#[derive(Clone, Debug)]
+pub(crate) struct TaskChanges {
+    /// The ground state variables some ground refinement changes, by
+    /// (symbol, arguments).
+    keys: HashMap<GroundStateVariable, usize>,
+    /// Per task symbol, per ground task's arguments: its set in `sets`.
+    tasks: Vec<HashMap<Vec<u32>, usize>>,
+    /// Per ground task: a bit set over `keys`.
+    sets: Vec<Vec<u64>>,
+}
+
+/// The most bits [`TaskChanges`] keeps (ground tasks times ground state
+/// variables): 32 MiB.
+const MAX_CHANGE_BITS: usize = 1 << 28;
+
+/// A ground state variable: its symbol and its arguments' values.
+type GroundStateVariable = (usize, Vec<u32>);
+
+/// A reachable ground primitive action, for [`task_costs`]: its
+/// conditions' summed h_add cost, its task, its parameters (the task's
+/// arguments) and the ground state variables it changes.
+type GroundPrimitive = (u64, usize, Vec<u32>, Vec<GroundStateVariable>);
+
+/// Per task, the cost of each ground task by its arguments
+/// ([`task_costs`]), and what the ground tasks may change.
+type GroundTasks = (Vec<HashMap<Vec<u32>, u64>>, Option<TaskChanges>);
 
 /// A ground refinement of a ground task: the task (its index among the
 /// ground tasks), the h_add costs of the refinement's conditions summed,
@@ -195,25 +230,35 @@ type GroundRefinement = (usize, u64, Vec<usize>);
 /// brings in. `condition_cost` is a condition fluent's h_add cost
 /// (`u64::MAX`: unreachable); `primitive` lists the reachable ground
 /// primitive actions as (their conditions' summed cost, their task, their
-/// parameters, which are the task's arguments). `None` when grounding the
+/// parameters, which are the task's arguments, and the ground state
+/// variables they change). With the costs come the ground state variables
+/// each ground task may change ([`TaskChanges`]). `None` when grounding the
 /// methods exceeds `budget` or meets a value outside the universe.
 fn task_costs(
     model: &Model,
     values: &Values,
     method_domains: &[Vec<Domain>],
     condition_cost: &dyn Fn(&Fluent) -> u64,
-    primitive: &[(u64, usize, Vec<u32>)],
+    primitive: &[GroundPrimitive],
     budget: &mut Budget,
-) -> Option<Vec<HashMap<Vec<u32>, u64>>> {
+) -> Option<GroundTasks> {
     let mut index: HashMap<(usize, Vec<u32>), usize> = HashMap::new();
+    let mut keys: HashMap<GroundStateVariable, usize> = HashMap::new();
+    let key = |k: GroundStateVariable, keys: &mut HashMap<GroundStateVariable, usize>| {
+        let n = keys.len();
+        *keys.entry(k).or_insert(n)
+    };
+    // Per ground refinement (as `refinements`): the keys it changes itself.
+    let mut own: Vec<Vec<usize>> = Vec::new();
     let ground = |task: usize, args: Vec<u32>, index: &mut HashMap<(usize, Vec<u32>), usize>| {
         let n = index.len();
         *index.entry((task, args)).or_insert(n)
     };
     let mut refinements: Vec<GroundRefinement> = Vec::new();
-    for (fixed, task, args) in primitive {
+    for (fixed, task, args, changed) in primitive {
         let t = ground(*task, args.clone(), &mut index);
         refinements.push((t, *fixed, Vec::new()));
+        own.push(changed.iter().map(|k| key(k.clone(), &mut keys)).collect());
     }
     for (m, method) in model.methods().iter().enumerate() {
         let ch = &method.chronicle;
@@ -264,8 +309,26 @@ fn task_costs(
                     failed = true;
                     return;
                 };
+                let mut changed = Vec::new();
+                for a in ch.all_assertions().filter(|a| a.is_change()) {
+                    let Some(kargs) = a
+                        .state_variable
+                        .args
+                        .iter()
+                        .map(|&t| term(t))
+                        .collect::<Option<Vec<u32>>>()
+                    else {
+                        failed = true;
+                        return;
+                    };
+                    changed.push(key(
+                        (a.state_variable.state_variable.index(), kargs),
+                        &mut keys,
+                    ));
+                }
                 let t = ground(method.task.index(), args, &mut index);
                 refinements.push((t, fixed, subs));
+                own.push(changed);
             });
         if !complete || failed {
             return None;
@@ -282,13 +345,68 @@ fn task_costs(
             break;
         }
     }
+    let changes = task_changes(&refinements, &own, index.len(), keys.len()).map(|sets| {
+        let mut tasks = vec![HashMap::new(); model.tasks().len()];
+        for ((task, args), &t) in &index {
+            tasks[*task].insert(args.clone(), t);
+        }
+        TaskChanges { keys, tasks, sets }
+    });
     let mut tasks = vec![HashMap::new(); model.tasks().len()];
     for ((task, args), t) in index {
         if cost[t] != u64::MAX {
             tasks[task].insert(args, cost[t]);
         }
     }
-    Some(tasks)
+    Some((tasks, changes))
+}
+
+/// Per ground task, the bit set of the keys its refinements may change
+/// (`own`, per ground refinement, and its subtasks' sets, recursively): a
+/// least fixpoint. `None` beyond [`MAX_CHANGE_BITS`].
+fn task_changes(
+    refinements: &[GroundRefinement],
+    own: &[Vec<usize>],
+    ntasks: usize,
+    nkeys: usize,
+) -> Option<Vec<Vec<u64>>> {
+    let words = nkeys.div_ceil(64);
+    if ntasks.saturating_mul(words * 64) > MAX_CHANGE_BITS {
+        return None;
+    }
+    let mut sets = vec![vec![0u64; words]; ntasks];
+    for ((t, _, _), keys) in refinements.iter().zip(own) {
+        for &k in keys {
+            sets[*t][k / 64] |= 1 << (k % 64);
+        }
+    }
+    loop {
+        let mut changed = false;
+        for (t, _, subs) in refinements {
+            for &s in subs {
+                let (from, into) = match s.cmp(t) {
+                    std::cmp::Ordering::Equal => continue,
+                    std::cmp::Ordering::Less => {
+                        let (low, high) = sets.split_at_mut(*t);
+                        (&low[s], &mut high[0])
+                    }
+                    std::cmp::Ordering::Greater => {
+                        let (low, high) = sets.split_at_mut(s);
+                        (&high[0], &mut low[*t])
+                    }
+                };
+                for (d, &x) in into.iter_mut().zip(from) {
+                    if x & !*d != 0 {
+                        *d |= x;
+                        changed = true;
+                    }
+                }
+            }
+        }
+        if !changed {
+            return Some(sets);
+        }
+    }
 }
 
 /// Enumerates the assignments of `domains` that satisfy the binding
@@ -611,11 +729,24 @@ impl Reachability {
                 index.get(f).map_or(u64::MAX, |&k| cost[k])
             }
         };
-        let primitive: Vec<(u64, usize, Vec<u32>)> = actions
+        let by_index: HashMap<usize, &Fluent> = index.iter().map(|(f, &k)| (k, f)).collect();
+        let primitive: Vec<_> = actions
             .iter()
-            .filter_map(|(pre, _, i, params)| {
+            .filter_map(|(pre, eff, i, params)| {
                 let fixed = capped_sum(0, pre.iter().map(|&p| cost[p]))?;
-                Some((fixed, model.actions()[*i].task.index(), params.clone()))
+                let changed = eff
+                    .iter()
+                    .map(|(f, _)| {
+                        let (sv, args, _) = by_index[f];
+                        (*sv, args.clone())
+                    })
+                    .collect();
+                Some((
+                    fixed,
+                    model.actions()[*i].task.index(),
+                    params.clone(),
+                    changed,
+                ))
             })
             .collect();
         let tasks = task_costs(
@@ -626,16 +757,64 @@ impl Reachability {
             &primitive,
             &mut budget,
         );
+        let (tasks, changes) = match tasks {
+            Some((tasks, changes)) => (Some(tasks), changes),
+            None => (None, None),
+        };
         Some(Reachability {
             fluents,
             uncovered,
             groundings,
             tasks,
+            changes,
         })
     }
 }
 
 impl PartialPlan<'_> {
+    /// Whether some refinement of the unrefined task `t` may change the
+    /// state variable of assertion `a`, for the values its arguments and
+    /// the task's may still take ([`TaskChanges`]). `true` when the
+    /// analysis does not say (capped, or an argument of `a` unbound).
+    pub(crate) fn task_may_change(&self, t: usize, a: usize) -> bool {
+        let Some(changes) = self.prep.reach.as_ref().and_then(|r| r.changes.as_ref()) else {
+            return true;
+        };
+        let bound = |a: Arg| match a {
+            Arg::Val(x) => Some(x),
+            Arg::Var(v) => self.bindings.domain(v).singleton(),
+        };
+        let sv = &self.assertions[a].assertion.state_variable;
+        let Some(args) = sv
+            .args
+            .iter()
+            .map(|&x| bound(self.arg(x)))
+            .collect::<Option<Vec<u32>>>()
+        else {
+            return true;
+        };
+        let Some(&k) = changes.keys.get(&(sv.state_variable.index(), args)) else {
+            return false;
+        };
+        let has = |set: usize| changes.sets[set][k / 64] & (1 << (k % 64)) != 0;
+        let task = &self.tasks[t].task;
+        let ground = &changes.tasks[task.task.index()];
+        let targs: Vec<Arg> = task.args.iter().map(|&x| self.arg(x)).collect();
+        match targs
+            .iter()
+            .map(|&x| bound(x))
+            .collect::<Option<Vec<u32>>>()
+        {
+            Some(vals) => ground.get(&vals).is_some_and(|&set| has(set)),
+            None => ground.iter().any(|(ta, &set)| {
+                ta.iter().zip(&targs).all(|(&x, &a)| match a {
+                    Arg::Val(y) => x == y,
+                    Arg::Var(v) => self.bindings.domain(v).contains(x),
+                }) && has(set)
+            }),
+        }
+    }
+
     /// The heuristic estimate of a partial plan: the h_add cost of each open
     /// goal (the cheapest reachable ground fluent it may match) plus one per
     /// unrefined task and unmotivated action; with [`Ranking::HAddTasks`],
@@ -815,6 +994,48 @@ mod tests {
         };
         [start] at := a;
     ";
+
+    /// Two robots; `move(r, y)` brings `r` to `y` by a `go` or is already
+    /// there, `stay(r)` changes nothing.
+    const ROBOTS: &str = "
+        type Loc;
+        type Bot with { fluent Loc at; };
+        instance Loc a, b;
+        instance Bot r1, r2;
+        action go(Bot r, Loc x, Loc y) { [all] r.at == x :-> y; };
+        action move(Bot r, Loc y) {
+          :decomposition { [all] r.at == y; };
+          :decomposition { constant Loc x; x != y; [all] go(r, x, y); };
+        };
+        action stay(Bot r) { :decomposition { [all] r.at == a; }; };
+        [start] r1.at := a;
+        [start] r2.at := a;
+    ";
+
+    /// A goal waits for `move(r1, b)` when goals wait by symbol, and also
+    /// by arguments if it is on `r1.at`; on `r2.at` it waits by symbol only,
+    /// since no refinement of `move(r1, b)` changes `r2.at`. `stay` changes
+    /// nothing, so no goal waits for it.
+    #[test]
+    fn a_goal_waits_by_arguments_only_for_a_task_that_may_change_it() {
+        let listed = |tasks: &str, goal: &str, by_arguments: bool| {
+            let m = model(&format!("{ROBOTS} {tasks} [50] {goal} == b;"));
+            let mut plan = PartialPlan::new(&m, crate::Controllability::None)
+                .expect("supported")
+                .expect("consistent");
+            plan.set_goals_wait_by_arguments(by_arguments);
+            plan.flaws()
+                .iter()
+                .any(|f| matches!(f, crate::Flaw::UnsupportedAssertion(_)))
+        };
+        let move_r1 = "[0, 100] move(r1, b);";
+        assert!(!listed(move_r1, "r1.at", false));
+        assert!(!listed(move_r1, "r1.at", true));
+        assert!(!listed(move_r1, "r2.at", false));
+        assert!(listed(move_r1, "r2.at", true));
+        let stay = "[0, 100] stay(r1);";
+        assert!(listed(stay, "r1.at", true));
+    }
 
     /// Ground task costs are the least fixpoint: `go(x, y)` costs one plus
     /// `at == x`'s h_add cost (`at = b` costs 1, `at = c` 2), `walk(a)` is

@@ -316,6 +316,10 @@ struct FlawOrder {
     /// less time (docks-hier hier.2c: 8 663 nodes in 3.3 s instead of 4.7 s,
     /// with the search alone).
     exact_counts: bool,
+    /// A waiting goal waits only for the tasks whose ground refinements may
+    /// change its ground state variable
+    /// ([`PartialPlan::set_goals_wait_by_arguments`]).
+    goals_wait_by_arguments: bool,
 }
 
 impl FlawOrder {
@@ -325,6 +329,7 @@ impl FlawOrder {
         defer_threats: true,
         goals_wait: true,
         exact_counts: false,
+        goals_wait_by_arguments: false,
     };
 }
 
@@ -404,6 +409,7 @@ impl<'m> Search<'m> {
         };
         plan.set_ranking(ranking);
         plan.set_goals_wait(order.goals_wait);
+        plan.set_goals_wait_by_arguments(order.goals_wait_by_arguments);
         Ok(Some(Search {
             plan,
             nodes: vec![Node {
@@ -570,6 +576,18 @@ impl Member {
 /// before depth-first, h_add before open flaws), in the default flaw order.
 /// The full portfolio (both strategies, both rankings) is a list of its
 /// own for each kind of problem, departing from that one as follows:
+/// - with a task network, the h_add best-first search's goals wait only for
+///   the tasks that may change their ground state variable
+///   ([`FlawOrder::goals_wait_by_arguments`]): a goal no open task can
+///   support is resolved (or found a dead end) at once instead of after
+///   every task is refined. In the portfolio at 10 s on the 85 problems of
+///   the 141 whose domain has methods: 54 solved instead of 51, none lost
+///   (handover-hier.3b in 0.54 s and handover-hier.4 in 0.61 s, which FAPE
+///   fails to load; tms-hier p05 at 9.9 s). In every search but the
+///   exact-counts one: 53, the same two gained. In every search: 53, but
+///   docks-hier hier.2 (FAPE 12.8 s) lost, which the exact-counts search
+///   solves alone in 0.4 s with goals waiting for every task, and not in
+///   20 s by arguments.
 /// - with a task network, the open-flaws dive gives way to an h_add best-first
 ///   search that selects goals first. Measured on the corpus at 20 s with goals
 ///   first in every search: hiking_ipc8-hier p1-2-8 solved (1.2 s) and p1-2-7
@@ -671,7 +689,14 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
         };
         return if hierarchical {
             vec![
-                best_first(Ranking::HAdd),
+                Member::new(
+                    Strategy::BestFirst,
+                    Ranking::HAdd,
+                    FlawOrder {
+                        goals_wait_by_arguments: true,
+                        ..FlawOrder::DEFAULT
+                    },
+                ),
                 Member::new(Strategy::BestFirst, Ranking::OpenFlaws, goals_by_time),
                 dive(FlawOrder::DEFAULT),
                 Member::new(Strategy::BestFirst, Ranking::HAddTasks, goals_first),
@@ -1086,6 +1111,31 @@ action visit() {
         let costed = nodes_alone(&m, task_costs, budget);
         assert!(costed.is_some(), "task costs: {costed:?}");
         assert_eq!(nodes_alone(&m, one_per_task, budget), None);
+    }
+
+    /// handover-hier.4 (which FAPE fails to load): h_add best-first alone
+    /// solves it in 974 nodes when goals wait by arguments, and not in
+    /// 100 000 when they wait for every task that may change their state
+    /// variable's symbol (measured in release).
+    #[test]
+    fn goals_waiting_by_arguments_solve_handover_hier_4() {
+        let m = crate::flaws::tests::corpus_model(
+            "handover-hier",
+            "handover-hier.dom.anml",
+            "handover-hier.4.pb.anml",
+        );
+        let by_symbol = Member::new(Strategy::BestFirst, Ranking::HAdd, FlawOrder::DEFAULT);
+        let by_arguments = Member {
+            order: FlawOrder {
+                goals_wait_by_arguments: true,
+                ..FlawOrder::DEFAULT
+            },
+            ..by_symbol
+        };
+        let budget = 2_000;
+        let solved = nodes_alone(&m, by_arguments, budget);
+        assert!(solved.is_some(), "by arguments: {solved:?}");
+        assert_eq!(nodes_alone(&m, by_symbol, budget), None);
     }
 
     /// [`select`] with exact counts as first written: every candidate of

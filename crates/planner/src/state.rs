@@ -554,6 +554,10 @@ pub struct PartialPlan<'m> {
     ///
     /// [`Flaw::UnsupportedAssertion`]: crate::Flaw::UnsupportedAssertion
     pub(crate) goals_wait: bool,
+    /// Whether a goal waits only for the tasks whose ground refinements
+    /// may change its ground state variable (see
+    /// [`PartialPlan::set_goals_wait_by_arguments`]).
+    pub(crate) goals_wait_by_arguments: bool,
     /// Owns the plan's variables and timepoints (the elements live below).
     pub(crate) chronicle: Chronicle,
     pub(crate) bindings: Bindings,
@@ -626,6 +630,7 @@ impl<'m> PartialPlan<'m> {
             controllability,
             ranking: crate::Ranking::OpenFlaws,
             goals_wait: true,
+            goals_wait_by_arguments: false,
             chronicle: Chronicle::new(),
             bindings: Bindings::new(tables),
             stn_of: Vec::new(),
@@ -780,6 +785,15 @@ impl<'m> PartialPlan<'m> {
     /// (the default) or are listed as soon as they are open.
     pub fn set_goals_wait(&mut self, wait: bool) {
         self.goals_wait = wait;
+    }
+
+    /// Whether a waiting goal waits only for the unrefined tasks some of
+    /// whose ground refinements (for the values their arguments may still
+    /// take) change its ground state variable, instead of every task that
+    /// may change its state variable's symbol. Needs the goal's arguments
+    /// bound and the methods grounded; otherwise the goal waits as before.
+    pub fn set_goals_wait_by_arguments(&mut self, by_arguments: bool) {
+        self.goals_wait_by_arguments = by_arguments;
     }
 
     /// Number of open decision levels (the node's depth).
