@@ -114,14 +114,22 @@ impl PartialPlan<'_> {
         // change of its state variable early enough to support it: its
         // supporter may come from that task's refinement. Unless goals wait,
         // no task is looked at. Waiting by arguments, a task counts only if
-        // some ground refinement of it changes the assertion's ground state
-        // variable (`task_may_change`).
-        let open_tasks: Vec<(chronicle::TimepointId, usize, usize)> = self
+        // some ground refinement of it may change the assertion's ground
+        // state variable (`task_change_set`, `changed_key`; `None`: the
+        // analysis does not say).
+        let open_tasks: Vec<(chronicle::TimepointId, usize, Option<Vec<u64>>)> = self
             .tasks
             .iter()
             .enumerate()
             .filter(|(_, t)| self.goals_wait && t.refined_by.is_none())
-            .map(|(k, t)| (t.task.start, t.task.task.index(), k))
+            .map(|(k, t)| {
+                let set = if self.goals_wait_by_arguments {
+                    self.task_change_set(k)
+                } else {
+                    None
+                };
+                (t.task.start, t.task.task.index(), set)
+            })
             .collect();
         for i in 0..self.assertions.len() {
             let a = &self.assertions[i];
@@ -129,10 +137,20 @@ impl PartialPlan<'_> {
                 continue;
             }
             let (sv, needed_at) = (self.symbol(i).index(), a.assertion.start);
-            let waits = open_tasks.iter().any(|&(start, task, k)| {
-                self.prep.task_change_delays[task][sv]
-                    .is_some_and(|delay| self.may_follow_by(start, needed_at, delay))
-                    && (!self.goals_wait_by_arguments || self.task_may_change(k, i))
+            let key = if self.goals_wait_by_arguments && !open_tasks.is_empty() {
+                self.changed_key(i)
+            } else {
+                None
+            };
+            let waits = open_tasks.iter().any(|(start, task, set)| {
+                let may_change = match (key, set) {
+                    (Some(Some(k)), Some(set)) => set[k / 64] & (1 << (k % 64)) != 0,
+                    (Some(None), _) => false,
+                    _ => true,
+                };
+                may_change
+                    && self.prep.task_change_delays[*task][sv]
+                        .is_some_and(|delay| self.may_follow_by(*start, needed_at, delay))
             });
             if !waits {
                 flaws.push(Flaw::UnsupportedAssertion(i));

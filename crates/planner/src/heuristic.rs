@@ -772,46 +772,63 @@ impl Reachability {
 }
 
 impl PartialPlan<'_> {
-    /// Whether some refinement of the unrefined task `t` may change the
-    /// state variable of assertion `a`, for the values its arguments and
-    /// the task's may still take ([`TaskChanges`]). `true` when the
-    /// analysis does not say (capped, or an argument of `a` unbound).
-    pub(crate) fn task_may_change(&self, t: usize, a: usize) -> bool {
-        let Some(changes) = self.prep.reach.as_ref().and_then(|r| r.changes.as_ref()) else {
-            return true;
-        };
-        let bound = |a: Arg| match a {
-            Arg::Val(x) => Some(x),
-            Arg::Var(v) => self.bindings.domain(v).singleton(),
-        };
+    /// The index of assertion `a`'s ground state variable among those of
+    /// [`TaskChanges`]: `Some(None)` when no ground task changes it, `None`
+    /// when the analysis does not say (capped, or an argument unbound).
+    pub(crate) fn changed_key(&self, a: usize) -> Option<Option<usize>> {
+        let changes = self.prep.reach.as_ref()?.changes.as_ref()?;
         let sv = &self.assertions[a].assertion.state_variable;
-        let Some(args) = sv
+        let args = sv
             .args
             .iter()
-            .map(|&x| bound(self.arg(x)))
-            .collect::<Option<Vec<u32>>>()
-        else {
-            return true;
-        };
-        let Some(&k) = changes.keys.get(&(sv.state_variable.index(), args)) else {
-            return false;
-        };
-        let has = |set: usize| changes.sets[set][k / 64] & (1 << (k % 64)) != 0;
+            .map(|&x| self.bound_value(x))
+            .collect::<Option<Vec<u32>>>()?;
+        Some(
+            changes
+                .keys
+                .get(&(sv.state_variable.index(), args))
+                .copied(),
+        )
+    }
+
+    /// The ground state variables (a bit set over those of [`TaskChanges`])
+    /// that some refinement of the unrefined task `t` may change, for the
+    /// values its arguments may still take: the union of the sets of the
+    /// ground tasks it may match. `None` when the analysis does not say.
+    pub(crate) fn task_change_set(&self, t: usize) -> Option<Vec<u64>> {
+        let changes = self.prep.reach.as_ref()?.changes.as_ref()?;
         let task = &self.tasks[t].task;
         let ground = &changes.tasks[task.task.index()];
-        let targs: Vec<Arg> = task.args.iter().map(|&x| self.arg(x)).collect();
-        match targs
-            .iter()
-            .map(|&x| bound(x))
-            .collect::<Option<Vec<u32>>>()
-        {
-            Some(vals) => ground.get(&vals).is_some_and(|&set| has(set)),
-            None => ground.iter().any(|(ta, &set)| {
-                ta.iter().zip(&targs).all(|(&x, &a)| match a {
-                    Arg::Val(y) => x == y,
-                    Arg::Var(v) => self.bindings.domain(v).contains(x),
-                }) && has(set)
-            }),
+        let bound: Option<Vec<u32>> = task.args.iter().map(|&x| self.bound_value(x)).collect();
+        let words = changes.keys.len().div_ceil(64);
+        if let Some(vals) = bound {
+            return Some(
+                ground
+                    .get(&vals)
+                    .map_or_else(|| vec![0; words], |&g| changes.sets[g].clone()),
+            );
+        }
+        let args: Vec<Arg> = task.args.iter().map(|&x| self.arg(x)).collect();
+        let mut union = vec![0; words];
+        for (ta, &g) in ground {
+            let fits = ta.iter().zip(&args).all(|(&x, &a)| match a {
+                Arg::Val(y) => x == y,
+                Arg::Var(v) => self.bindings.domain(v).contains(x),
+            });
+            if fits {
+                for (u, &w) in union.iter_mut().zip(&changes.sets[g]) {
+                    *u |= w;
+                }
+            }
+        }
+        Some(union)
+    }
+
+    /// The value of `t` if it has one.
+    fn bound_value(&self, t: Term) -> Option<u32> {
+        match self.arg(t) {
+            Arg::Val(x) => Some(x),
+            Arg::Var(v) => self.bindings.domain(v).singleton(),
         }
     }
 

@@ -65,6 +65,9 @@
 //!   refined (its supporter may come from the refinement; choosing one
 //!   earlier would lose plans); likewise an unmotivated action waits while
 //!   tasks are open (refining a task by it is one of the task's resolvers).
+//!   In the h_add best-first search of a task network, a goal waits only
+//!   for the tasks some ground refinement of which (for their arguments'
+//!   remaining values) changes its ground state variable.
 //!   Unbound variables are flaws only at the end (forward checking).
 //! - **Reachability**: the primitive templates are grounded over their typed
 //!   variables (filtered by their binding and table constraints, capped at
@@ -79,7 +82,9 @@
 //!   The methods are grounded too, and a ground task costs its cheapest
 //!   refinement: one plus its conditions' h_add costs plus its subtasks'
 //!   costs, a least fixpoint ([`Ranking::HAddTasks`] counts an open task at
-//!   that cost, and a task with none prunes the plan).
+//!   that cost, and a task with none prunes the plan). Another fixpoint over
+//!   the same ground refinements gives the ground state variables each
+//!   ground task may change (for goals waiting by arguments).
 //! - **Ranking and strategy**: h_add of the open goals ([`Ranking::HAdd`])
 //!   and the count of open goals and tasks ([`Ranking::OpenFlaws`]) solve
 //!   different problems of FAPE's corpus, and so do best-first search and

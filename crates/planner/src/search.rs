@@ -687,16 +687,13 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
             exact_counts: true,
             ..FlawOrder::DEFAULT
         };
+        let by_arguments = FlawOrder {
+            goals_wait_by_arguments: true,
+            ..FlawOrder::DEFAULT
+        };
         return if hierarchical {
             vec![
-                Member::new(
-                    Strategy::BestFirst,
-                    Ranking::HAdd,
-                    FlawOrder {
-                        goals_wait_by_arguments: true,
-                        ..FlawOrder::DEFAULT
-                    },
-                ),
+                best_first(Ranking::HAdd),
                 Member::new(Strategy::BestFirst, Ranking::OpenFlaws, goals_by_time),
                 dive(FlawOrder::DEFAULT),
                 Member::new(Strategy::BestFirst, Ranking::HAddTasks, goals_first),
@@ -710,6 +707,10 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
                 Member {
                     quarter_turns: true,
                     ..Member::new(Strategy::BestFirst, Ranking::HAdd, exact_counts)
+                },
+                Member {
+                    quarter_turns: true,
+                    ..Member::new(Strategy::BestFirst, Ranking::HAdd, by_arguments)
                 },
             ]
         } else {
