@@ -274,10 +274,10 @@ fn task_costs(
                     .iter()
                     .map(|&p| term(Term::Var(p)))
                     .collect();
+                let terms = |ts: &[Term]| ts.iter().map(|&t| term(t)).collect::<Option<Vec<u32>>>();
                 let fluent = |a: &chronicle::TemporalAssertion, v: Term| -> Option<Fluent> {
-                    let args: Option<Vec<u32>> =
-                        a.state_variable.args.iter().map(|&t| term(t)).collect();
-                    Some((a.state_variable.state_variable.index(), args?, term(v)?))
+                    let args = terms(&a.state_variable.args)?;
+                    Some((a.state_variable.state_variable.index(), args, term(v)?))
                 };
                 let mut fixed = 0u64;
                 for a in &ch.assertions {
@@ -294,12 +294,7 @@ fn task_costs(
                 }
                 let mut subs = Vec::with_capacity(ch.tasks.len());
                 for sub in &ch.tasks {
-                    let Some(sargs) = sub
-                        .args
-                        .iter()
-                        .map(|&t| term(t))
-                        .collect::<Option<Vec<u32>>>()
-                    else {
+                    let Some(sargs) = terms(&sub.args) else {
                         failed = true;
                         return;
                     };
@@ -311,13 +306,7 @@ fn task_costs(
                 };
                 let mut changed = Vec::new();
                 for a in ch.all_assertions().filter(|a| a.is_change()) {
-                    let Some(kargs) = a
-                        .state_variable
-                        .args
-                        .iter()
-                        .map(|&t| term(t))
-                        .collect::<Option<Vec<u32>>>()
-                    else {
+                    let Some(kargs) = terms(&a.state_variable.args) else {
                         failed = true;
                         return;
                     };

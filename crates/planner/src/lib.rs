@@ -65,7 +65,7 @@
 //!   refined (its supporter may come from the refinement; choosing one
 //!   earlier would lose plans); likewise an unmotivated action waits while
 //!   tasks are open (refining a task by it is one of the task's resolvers).
-//!   In the h_add best-first search of a task network, a goal waits only
+//!   In one h_add best-first search of a task network, a goal waits only
 //!   for the tasks some ground refinement of which (for their arguments'
 //!   remaining values) changes its ground state variable.
 //!   Unbound variables are flaws only at the end (forward checking).

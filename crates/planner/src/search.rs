@@ -576,18 +576,24 @@ impl Member {
 /// before depth-first, h_add before open flaws), in the default flaw order.
 /// The full portfolio (both strategies, both rankings) is a list of its
 /// own for each kind of problem, departing from that one as follows:
-/// - with a task network, the h_add best-first search's goals wait only for
-///   the tasks that may change their ground state variable
-///   ([`FlawOrder::goals_wait_by_arguments`]): a goal no open task can
-///   support is resolved (or found a dead end) at once instead of after
-///   every task is refined. In the portfolio at 10 s on the 85 problems of
-///   the 141 whose domain has methods: 54 solved instead of 51, none lost
-///   (handover-hier.3b in 0.54 s and handover-hier.4 in 0.61 s, which FAPE
-///   fails to load; tms-hier p05 at 9.9 s). In every search but the
-///   exact-counts one: 53, the same two gained. In every search: 53, but
+/// - with a task network, a seventh search, h_add best-first on quarter
+///   turns, has goals that wait only for the tasks that may change their
+///   ground state variable ([`FlawOrder::goals_wait_by_arguments`]): a goal
+///   no open task can support is resolved (or found a dead end) at once
+///   instead of after every task is refined. Alone it solves
+///   handover-hier.4 in 974 nodes (0.08 s), which no search solved in 60 s
+///   (FAPE fails to load it), and handover-hier.3b in 0.2 s (5.3 s with goals
+///   waiting for every task). In the place of the usual h_add search, at 10 s
+///   on the 85 problems of the 141 whose domain has methods: 54 solved
+///   instead of 51, none lost, but at 60 s on the 141, dwr.5 (FAPE 8 s) took
+///   61 s instead of 24 s: that search solves it, in 23 192 nodes (7.7 s)
+///   alone instead of 18 225 (4.3 s). In every search but the exact-counts
+///   one: 53 of the 85, the same two gained; in every search: 53, but
 ///   docks-hier hier.2 (FAPE 12.8 s) lost, which the exact-counts search
 ///   solves alone in 0.4 s with goals waiting for every task, and not in
-///   20 s by arguments.
+///   20 s by arguments. As its own search: handover-hier.4 in 2.7 s,
+///   handover-hier.3b in 2.2 s, dwr.5 in 34.5 s, hier.2 in 9.1 s (the
+///   portfolio alone on each).
 /// - with a task network, the open-flaws dive gives way to an h_add best-first
 ///   search that selects goals first. Measured on the corpus at 20 s with goals
 ///   first in every search: hiking_ipc8-hier p1-2-8 solved (1.2 s) and p1-2-7
@@ -1115,8 +1121,8 @@ action visit() {
     }
 
     /// handover-hier.4 (which FAPE fails to load): h_add best-first alone
-    /// solves it in 974 nodes when goals wait by arguments, and not in
-    /// 100 000 when they wait for every task that may change their state
+    /// solves it in 974 nodes when goals wait by arguments, and not in 15 s
+    /// when they wait for every task that may change their state
     /// variable's symbol (measured in release).
     #[test]
     fn goals_waiting_by_arguments_solve_handover_hier_4() {
