@@ -976,6 +976,15 @@ mod tests {
     /// A walk along `next` from `a`: `go` needs to be where it starts, and
     /// `walk(y)` is done at `a` or walks to the place before `y` first;
     /// `spin` only refines into itself.
+    /// `f` applied to φ0 of the model `text` (no controllability).
+    fn with_phi0<R>(text: &str, f: impl FnOnce(&mut PartialPlan<'_>) -> R) -> R {
+        let m = model(text);
+        let mut plan = PartialPlan::new(&m, crate::Controllability::None)
+            .expect("supported")
+            .expect("consistent");
+        f(&mut plan)
+    }
+
     const WALKS: &str = "
         type Loc;
         instance Loc a, b, c;
@@ -1025,14 +1034,12 @@ mod tests {
     #[test]
     fn a_goal_waits_by_arguments_only_for_a_task_that_may_change_it() {
         let listed = |tasks: &str, goal: &str, by_arguments: bool| {
-            let m = model(&format!("{ROBOTS} {tasks} [50] {goal} == b;"));
-            let mut plan = PartialPlan::new(&m, crate::Controllability::None)
-                .expect("supported")
-                .expect("consistent");
-            plan.set_goals_wait_by_arguments(by_arguments);
-            plan.flaws()
-                .iter()
-                .any(|f| matches!(f, crate::Flaw::UnsupportedAssertion(_)))
+            with_phi0(&format!("{ROBOTS} {tasks} [50] {goal} == b;"), |plan| {
+                plan.set_goals_wait_by_arguments(by_arguments);
+                plan.flaws()
+                    .iter()
+                    .any(|f| matches!(f, crate::Flaw::UnsupportedAssertion(_)))
+            })
         };
         let move_r1 = "[0, 100] move(r1, b);";
         assert!(!listed(move_r1, "r1.at", false));
@@ -1083,12 +1090,10 @@ mod tests {
     #[test]
     fn a_task_counts_its_cost_and_an_unachievable_one_prunes() {
         let heuristic = |task: &str, ranking: Ranking| {
-            let m = model(&format!("{WALKS} [0, 100] {task};"));
-            let mut plan = PartialPlan::new(&m, crate::Controllability::None)
-                .expect("supported")
-                .expect("consistent");
-            plan.set_ranking(ranking);
-            plan.heuristic()
+            with_phi0(&format!("{WALKS} [0, 100] {task};"), |plan| {
+                plan.set_ranking(ranking);
+                plan.heuristic()
+            })
         };
         assert_eq!(heuristic("walk(c)", Ranking::HAdd), Some(1));
         assert_eq!(heuristic("walk(c)", Ranking::HAddTasks), Some(6));
