@@ -115,22 +115,17 @@ impl PartialPlan<'_> {
         // supporter may come from that task's refinement. Unless goals wait,
         // no task is looked at. Waiting by arguments, a task counts only if
         // some ground refinement of it may change the assertion's ground
-        // state variable (`task_change_set`, `changed_key`; `None`: the
+        // state variable (`changed_key`, `task_change_set`, each task's set
+        // built once per listing and only when a goal asks; `None`: the
         // analysis does not say).
-        let open_tasks: Vec<(chronicle::TimepointId, usize, Option<Vec<u64>>)> = self
+        let open_tasks: Vec<(chronicle::TimepointId, usize, usize)> = self
             .tasks
             .iter()
             .enumerate()
             .filter(|(_, t)| self.goals_wait && t.refined_by.is_none())
-            .map(|(k, t)| {
-                let set = if self.goals_wait_by_arguments {
-                    self.task_change_set(k)
-                } else {
-                    None
-                };
-                (t.task.start, t.task.task.index(), set)
-            })
+            .map(|(k, t)| (t.task.start, t.task.task.index(), k))
             .collect();
+        let mut sets: Vec<Option<Option<Vec<u64>>>> = vec![None; open_tasks.len()];
         for i in 0..self.assertions.len() {
             let a = &self.assertions[i];
             if !a.needs_support || a.link.is_some() {
@@ -142,16 +137,24 @@ impl PartialPlan<'_> {
             } else {
                 None
             };
-            let waits = open_tasks.iter().any(|(start, task, set)| {
-                let may_change = match (key, set) {
-                    (Some(Some(k)), Some(set)) => set[k / 64] & (1 << (k % 64)) != 0,
-                    (Some(None), _) => false,
-                    _ => true,
+            let mut waits = false;
+            for (n, &(start, task, k)) in open_tasks.iter().enumerate() {
+                let may_change = match key {
+                    Some(Some(bit)) => sets[n]
+                        .get_or_insert_with(|| self.task_change_set(k))
+                        .as_ref()
+                        .is_none_or(|set| set[bit / 64] & (1 << (bit % 64)) != 0),
+                    Some(None) => false,
+                    None => true,
                 };
-                may_change
-                    && self.prep.task_change_delays[*task][sv]
-                        .is_some_and(|delay| self.may_follow_by(*start, needed_at, delay))
-            });
+                if may_change
+                    && self.prep.task_change_delays[task][sv]
+                        .is_some_and(|delay| self.may_follow_by(start, needed_at, delay))
+                {
+                    waits = true;
+                    break;
+                }
+            }
             if !waits {
                 flaws.push(Flaw::UnsupportedAssertion(i));
             }

@@ -1114,10 +1114,14 @@ action visit() {
             ranking: Ranking::HAddTasks,
             ..one_per_task
         };
-        let budget = 2_000;
-        let costed = nodes_alone(&m, task_costs, budget);
-        assert!(costed.is_some(), "task costs: {costed:?}");
-        assert_eq!(nodes_alone(&m, one_per_task, budget), None);
+        solves_where_the_other_does_not(&m, task_costs, one_per_task, 2_000);
+    }
+
+    /// `solver` alone solves `model` within `budget` nodes, `other` does not.
+    fn solves_where_the_other_does_not(model: &Model, solver: Member, other: Member, budget: u64) {
+        let solved = nodes_alone(model, solver, budget);
+        assert!(solved.is_some(), "{solver:?}: {solved:?}");
+        assert_eq!(nodes_alone(model, other, budget), None, "{other:?}");
     }
 
     /// handover-hier.4 (which FAPE fails to load): h_add best-first alone
@@ -1139,10 +1143,7 @@ action visit() {
             },
             ..by_symbol
         };
-        let budget = 2_000;
-        let solved = nodes_alone(&m, by_arguments, budget);
-        assert!(solved.is_some(), "by arguments: {solved:?}");
-        assert_eq!(nodes_alone(&m, by_symbol, budget), None);
+        solves_where_the_other_does_not(&m, by_arguments, by_symbol, 2_000);
     }
 
     /// [`select`] with exact counts as first written: every candidate of
