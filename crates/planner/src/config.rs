@@ -44,12 +44,14 @@ pub enum Ranking {
     /// `h` = the h_add cost of the open goals (relaxed reachability over
     /// ground actions) plus the unrefined tasks.
     HAdd,
-    /// `h` = the h_add cost of the open goals plus, for each unrefined
-    /// task, the cost of its cheapest ground refinement: one plus the h_add
-    /// costs of its conditions plus its subtasks' costs (a fixpoint over the
-    /// ground methods and primitive actions). Where methods cannot be
-    /// grounded (the grounding cap), each task counts one, as with
-    /// [`Ranking::HAdd`].
+    /// `h` = the h_add cost of the open goals that no assertion of the plan
+    /// may support by a causal link (the others count nothing: their
+    /// supporters are there, or come from the tasks counted next) plus, for
+    /// each unrefined task, the cost of its cheapest ground refinement: one
+    /// plus the h_add costs of its conditions plus its subtasks' costs (a
+    /// fixpoint over the ground methods and primitive actions). Where
+    /// methods cannot be grounded (the grounding cap), each task counts one,
+    /// as with [`Ranking::HAdd`].
     HAddTasks,
     /// `h` = the number of open goals plus the unrefined tasks.
     OpenFlaws,

@@ -622,43 +622,58 @@ impl PartialPlan<'_> {
         out
     }
 
+    /// The assertions of the plan that may support the open goal `a` by a
+    /// causal link: changes and a-priori assertions on its state variable
+    /// whose arguments and value may equal its own, and whose value may be
+    /// available before it starts.
+    pub(crate) fn link_candidates(&self, a: usize) -> impl Iterator<Item = usize> + '_ {
+        let alpha = &self.assertions[a].assertion;
+        let needed = alpha.start_value();
+        let symbol = alpha.state_variable.state_variable;
+        let latest_start = self.window(alpha.start).1;
+        self.assertions
+            .iter()
+            .enumerate()
+            .filter(move |&(b, pb)| {
+                let beta = &pb.assertion;
+                let Some(needed) = needed else {
+                    return false;
+                };
+                if b == a
+                    || beta.state_variable.state_variable != symbol
+                    || pb.from_link
+                    || !(beta.is_change() || pb.a_priori)
+                {
+                    return false;
+                }
+                let args_fit = beta
+                    .state_variable
+                    .args
+                    .iter()
+                    .zip(&alpha.state_variable.args)
+                    .all(|(x, y)| self.may_equal(*x, *y));
+                if !args_fit || !self.may_equal(beta.end_value(), needed) {
+                    return false;
+                }
+                let earliest = self.window(self.available_from(b)).0;
+                !matches!((earliest, latest_start), (Some(e), Some(l)) if e > l)
+            })
+            .map(|(b, _)| b)
+    }
+
     fn supports(&self, a: usize) -> Vec<Resolver> {
         let alpha = &self.assertions[a].assertion;
         let Some(needed) = alpha.start_value() else {
             return Vec::new();
         };
         let symbol = alpha.state_variable.state_variable;
-        let latest_start = self.window(alpha.start).1;
-        let mut out = Vec::new();
-        for (b, pb) in self.assertions.iter().enumerate() {
-            let beta = &pb.assertion;
-            if b == a
-                || beta.state_variable.state_variable != symbol
-                || pb.from_link
-                || !(beta.is_change() || pb.a_priori)
-            {
-                continue;
-            }
-            let args_fit = beta
-                .state_variable
-                .args
-                .iter()
-                .zip(&alpha.state_variable.args)
-                .all(|(x, y)| self.may_equal(*x, *y));
-            if !args_fit || !self.may_equal(beta.end_value(), needed) {
-                continue;
-            }
-            let earliest = self.window(self.available_from(b)).0;
-            if let (Some(e), Some(l)) = (earliest, latest_start)
-                && e > l
-            {
-                continue;
-            }
-            out.push(Resolver::Link {
+        let mut out: Vec<Resolver> = self
+            .link_candidates(a)
+            .map(|b| Resolver::Link {
                 supporter: b,
                 supported: a,
-            });
-        }
+            })
+            .collect();
         for &(template, change) in &self.prep.producers[symbol.index()] {
             if !self.may_get_motivated(template) {
                 continue;

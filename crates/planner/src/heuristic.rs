@@ -825,17 +825,20 @@ impl PartialPlan<'_> {
     /// goal (the cheapest reachable ground fluent it may match) plus one per
     /// unrefined task and unmotivated action; with [`Ranking::HAddTasks`],
     /// an unrefined task adds the least cost of the ground tasks it may
-    /// match ([`task_costs`]) instead of one. `None` when an open goal
+    /// match ([`task_costs`]) instead of one, and an open goal that some
+    /// assertion of the plan may support by a causal link adds nothing. `None` when an open goal
     /// matches no reachable fluent, or such a task no ground task that a
     /// refinement achieves: no refinement can support or refine it.
     pub fn heuristic(&self) -> Option<u64> {
         let model = self.prep.model;
         let h_add = matches!(self.ranking, Ranking::HAdd | Ranking::HAddTasks);
+        let with_task_costs = self.ranking == Ranking::HAddTasks;
         let mut h: u64 = 0;
-        for a in self
+        for (i, a) in self
             .assertions
             .iter()
-            .filter(|a| a.needs_support && a.link.is_none())
+            .enumerate()
+            .filter(|(_, a)| a.needs_support && a.link.is_none())
         {
             let Some(reach) = &self.prep.reach else {
                 h += 1;
@@ -870,7 +873,11 @@ impl PartialPlan<'_> {
                 })
                 .map(|(_, _, c)| *c)
                 .min()?;
-            if h_add {
+            // With task costs, a goal that an assertion already in the plan
+            // may support counts nothing: in a task network most goals are
+            // met by the effects of their siblings or of φ0, and the actions
+            // still to come are counted in the costs of the open tasks.
+            if h_add && !(with_task_costs && self.link_candidates(i).next().is_some()) {
                 h += best;
             }
         }
@@ -1099,5 +1106,31 @@ mod tests {
         assert_eq!(heuristic("walk(c)", Ranking::HAddTasks), Some(6));
         assert_eq!(heuristic("spin(b)", Ranking::HAdd), Some(1));
         assert_eq!(heuristic("spin(b)", Ranking::HAddTasks), None);
+    }
+
+    /// With task costs, an open goal that an assertion of the plan may
+    /// support counts nothing: once φ0's task `go(a, b)` is refined,
+    /// `at == b` at 50 (h_add 1) may be linked to its change, but not at 5,
+    /// before that change ends; `at == c`, which nothing in the plan gives,
+    /// counts its h_add cost (2).
+    #[test]
+    fn with_task_costs_a_goal_a_link_may_support_counts_nothing() {
+        let heuristic = |goal: &str, ranking: Ranking| {
+            with_phi0(&format!("{WALKS} [10, 20] go(a, b); {goal}"), |plan| {
+                plan.set_ranking(ranking);
+                let task = plan
+                    .flaws()
+                    .into_iter()
+                    .find(|f| matches!(f, crate::Flaw::UnrefinedTask(_)))
+                    .expect("the task");
+                let refine = plan.resolvers(&task).into_iter().next().expect("go");
+                assert!(plan.apply(&refine));
+                plan.heuristic()
+            })
+        };
+        assert_eq!(heuristic("[50] at == b;", Ranking::HAdd), Some(1));
+        assert_eq!(heuristic("[50] at == b;", Ranking::HAddTasks), Some(0));
+        assert_eq!(heuristic("[5] at == b;", Ranking::HAddTasks), Some(1));
+        assert_eq!(heuristic("[50] at == c;", Ranking::HAddTasks), Some(2));
     }
 }

@@ -82,7 +82,9 @@
 //!   The methods are grounded too, and a ground task costs its cheapest
 //!   refinement: one plus its conditions' h_add costs plus its subtasks'
 //!   costs, a least fixpoint ([`Ranking::HAddTasks`] counts an open task at
-//!   that cost, and a task with none prunes the plan). Another fixpoint over
+//!   that cost, and a task with none prunes the plan; it counts nothing for
+//!   an open goal that an assertion of the plan may support by a causal
+//!   link, since the actions still to come are in the tasks' costs). Another fixpoint over
 //!   the same ground refinements gives the ground state variables each
 //!   ground task may change (for goals waiting by arguments).
 //! - **Ranking and strategy**: h_add of the open goals ([`Ranking::HAdd`])

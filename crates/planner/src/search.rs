@@ -638,7 +638,13 @@ impl Member {
 ///   instead of 37, dwr.5 lost) and in the exact-counts search (42 instead of
 ///   43); in the two dives, logistics-hier p05-0, satellite_ipc8-hier p03 and
 ///   p05 and blocks full-hier p05-1 (none solved in 20 s; 0.04 to 2.6 s with
-///   one per task).
+///   one per task). With task costs an open goal that a link may support
+///   counts nothing instead of its h_add cost: in the portfolio at 10 s on
+///   the 85, 56 solved instead of 54: docks-full-hier p0b (2.4 s) and p1b
+///   (5.2 s), which FAPE solves and no search did in 60 s, and dwr.5
+///   (0.74 s instead of 29 s at 60 s); tms-hier p05 (9.0 s before) lost.
+///   Counting such goals one each instead solved 50, and counting nothing
+///   for them in every h_add search 47.
 /// - without one, the open-flaws dive gives way to an h_add dive that does
 ///   not defer threats, which solves satellite_ipc4_timewindows p04 in
 ///   208 nodes (0.12 s) where
@@ -1115,6 +1121,27 @@ action visit() {
             ..one_per_task
         };
         solves_where_the_other_does_not(&m, task_costs, one_per_task, 2_000);
+    }
+
+    /// docks-full-hier p0b (two `bring` tasks, each solved alone in 115
+    /// nodes by the portfolio): h_add best-first with goals first and task
+    /// costs alone solves it in 5 140 nodes now that goals a link may support
+    /// count nothing, and not in 18 746 (10 s) when they counted their h_add
+    /// cost (measured in release).
+    #[test]
+    fn goals_a_link_may_support_count_nothing_with_task_costs() {
+        let m = crate::flaws::tests::corpus_model(
+            "docks-full-hier",
+            "docks-full-hier.dom.anml",
+            "docks-full-hier.p0b.pb.anml",
+        );
+        let goals_first = FlawOrder {
+            goals_first: true,
+            ..FlawOrder::DEFAULT
+        };
+        let task_costs = Member::new(Strategy::BestFirst, Ranking::HAddTasks, goals_first);
+        let solved = nodes_alone(&m, task_costs, 8_000);
+        assert!(solved.is_some(), "{solved:?}");
     }
 
     /// `solver` alone solves `model` within `budget` nodes, `other` does not.
