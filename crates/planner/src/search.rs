@@ -639,12 +639,13 @@ impl Member {
 ///   43); in the two dives, logistics-hier p05-0, satellite_ipc8-hier p03 and
 ///   p05 and blocks full-hier p05-1 (none solved in 20 s; 0.04 to 2.6 s with
 ///   one per task). With task costs an open goal that a link may support
-///   counts nothing instead of its h_add cost: in the portfolio at 10 s on
-///   the 85, 56 solved instead of 54: docks-full-hier p0b (2.4 s) and p1b
-///   (5.2 s), which FAPE solves and no search did in 60 s, and dwr.5
-///   (0.74 s instead of 29 s at 60 s); tms-hier p05 (9.0 s before) lost.
-///   Counting such goals one each instead solved 50, and counting nothing
-///   for them in every h_add search 47.
+///   counts nothing instead of its h_add cost: alone, that search solves
+///   docks-full-hier p0b in 5 140 nodes and p1b in 6 056 (FAPE solves
+///   both; no search did in 60 s), and in the portfolio dwr.5 takes 13 986
+///   nodes (0.7 to 1.4 s; 29 s at 60 s before). In the portfolio at 10 s on
+///   the 85, 56 solved instead of 54 (tms-hier p05, 9.0 s before, lost);
+///   counting such goals one each instead, 50; counting nothing for them
+///   in every h_add search, 47.
 /// - without one, the open-flaws dive gives way to an h_add dive that does
 ///   not defer threats, which solves satellite_ipc4_timewindows p04 in
 ///   208 nodes (0.12 s) where
