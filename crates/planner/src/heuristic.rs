@@ -826,9 +826,10 @@ impl PartialPlan<'_> {
     /// unrefined task and unmotivated action; with [`Ranking::HAddTasks`],
     /// an unrefined task adds the least cost of the ground tasks it may
     /// match ([`task_costs`]) instead of one, and an open goal that some
-    /// assertion of the plan may support by a causal link adds nothing. `None` when an open goal
-    /// matches no reachable fluent, or such a task no ground task that a
-    /// refinement achieves: no refinement can support or refine it.
+    /// assertion of the plan may support by a causal link adds nothing.
+    /// `None` when an open goal matches no reachable fluent, or such a task
+    /// no ground task that a refinement achieves: no refinement can support
+    /// or refine it.
     pub fn heuristic(&self) -> Option<u64> {
         let model = self.prep.model;
         let h_add = matches!(self.ranking, Ranking::HAdd | Ranking::HAddTasks);
