@@ -787,30 +787,43 @@ impl PartialPlan<'_> {
     pub(crate) fn task_change_set(&self, t: usize) -> Option<Vec<u64>> {
         let changes = self.prep.reach.as_ref()?.changes.as_ref()?;
         let task = &self.tasks[t].task;
-        let ground = &changes.tasks[task.task.index()];
-        let bound: Option<Vec<u32>> = task.args.iter().map(|&x| self.bound_value(x)).collect();
-        let words = changes.keys.len().div_ceil(64);
+        let mut union = vec![0; changes.keys.len().div_ceil(64)];
+        self.for_each_ground_match(&changes.tasks[task.task.index()], &task.args, |&g| {
+            for (u, &w) in union.iter_mut().zip(&changes.sets[g]) {
+                *u |= w;
+            }
+        });
+        Some(union)
+    }
+
+    /// Calls `f` with the entry of `ground` (ground tasks of one symbol, by
+    /// their arguments) of each ground task that a task with arguments
+    /// `args` may match: the one entry of its values when all are bound.
+    fn for_each_ground_match<V>(
+        &self,
+        ground: &HashMap<Vec<u32>, V>,
+        args: &[Term],
+        mut f: impl FnMut(&V),
+    ) {
+        let bound: Option<Vec<u32>> = args.iter().map(|&x| self.bound_value(x)).collect();
         if let Some(vals) = bound {
-            return Some(
-                ground
-                    .get(&vals)
-                    .map_or_else(|| vec![0; words], |&g| changes.sets[g].clone()),
-            );
+            ground.get(&vals).into_iter().for_each(f);
+            return;
         }
-        let args: Vec<Arg> = task.args.iter().map(|&x| self.arg(x)).collect();
-        let mut union = vec![0; words];
-        for (ta, &g) in ground {
-            let fits = ta.iter().zip(&args).all(|(&x, &a)| match a {
-                Arg::Val(y) => x == y,
-                Arg::Var(v) => self.bindings.domain(v).contains(x),
-            });
-            if fits {
-                for (u, &w) in union.iter_mut().zip(&changes.sets[g]) {
-                    *u |= w;
-                }
+        let args: Vec<Arg> = args.iter().map(|&x| self.arg(x)).collect();
+        for (ta, v) in ground {
+            if ta.iter().zip(&args).all(|(&x, &a)| self.may_take(a, x)) {
+                f(v);
             }
         }
-        Some(union)
+    }
+
+    /// Whether `a` may take the value `x`.
+    fn may_take(&self, a: Arg, x: u32) -> bool {
+        match a {
+            Arg::Val(y) => x == y,
+            Arg::Var(v) => self.bindings.domain(v).contains(x),
+        }
     }
 
     /// The value of `t` if it has one.
@@ -863,14 +876,11 @@ impl PartialPlan<'_> {
                 .map(|&t| self.arg(t))
                 .collect();
             let value = self.arg(needed);
-            let fits = |x: u32, a: Arg| match a {
-                Arg::Val(y) => x == y,
-                Arg::Var(v) => self.bindings.domain(v).contains(x),
-            };
             let best = reach.fluents[sv]
                 .iter()
                 .filter(|(fa, fv, _)| {
-                    fits(*fv, value) && fa.iter().zip(&args).all(|(&x, &a)| fits(x, a))
+                    self.may_take(value, *fv)
+                        && fa.iter().zip(&args).all(|(&x, &a)| self.may_take(a, x))
                 })
                 .map(|(_, _, c)| *c)
                 .min()?;
@@ -893,28 +903,11 @@ impl PartialPlan<'_> {
                 h += 1;
                 continue;
             };
-            let costs = &costs[t.task.task.index()];
-            let args: Vec<Arg> = t.task.args.iter().map(|&a| self.arg(a)).collect();
-            let bound: Option<Vec<u32>> = args
-                .iter()
-                .map(|&a| match a {
-                    Arg::Val(x) => Some(x),
-                    Arg::Var(v) => self.bindings.domain(v).singleton(),
-                })
-                .collect();
-            let best = match bound {
-                Some(vals) => *costs.get(&vals)?,
-                None => costs
-                    .iter()
-                    .filter(|(ta, _)| {
-                        ta.iter().zip(&args).all(|(&x, &a)| match a {
-                            Arg::Val(y) => x == y,
-                            Arg::Var(v) => self.bindings.domain(v).contains(x),
-                        })
-                    })
-                    .map(|(_, &c)| c)
-                    .min()?,
-            };
+            let mut best: Option<u64> = None;
+            self.for_each_ground_match(&costs[t.task.task.index()], &t.task.args, |&c| {
+                best = Some(best.map_or(c, |b| b.min(c)));
+            });
+            let best = best?;
             h = h.saturating_add(best);
         }
         h += self
@@ -981,9 +974,6 @@ mod tests {
         assert_eq!(durations, table.map(Some));
     }
 
-    /// A walk along `next` from `a`: `go` needs to be where it starts, and
-    /// `walk(y)` is done at `a` or walks to the place before `y` first;
-    /// `spin` only refines into itself.
     /// `f` applied to φ0 of the model `text` (no controllability).
     fn with_phi0<R>(text: &str, f: impl FnOnce(&mut PartialPlan<'_>) -> R) -> R {
         let m = model(text);
@@ -993,6 +983,9 @@ mod tests {
         f(&mut plan)
     }
 
+    /// A walk along `next` from `a`: `go` needs to be where it starts, and
+    /// `walk(y)` is done at `a` or walks to the place before `y` first;
+    /// `spin` only refines into itself.
     const WALKS: &str = "
         type Loc;
         instance Loc a, b, c;
