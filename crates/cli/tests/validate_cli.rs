@@ -65,11 +65,18 @@ fn a_plan_of_the_planner_is_valid_as_json_and_as_ipc_text() {
         &["plan", "--format", "ipc", "-o", "plan.ipc", problem],
     );
     assert_eq!(code, 0, "{err}");
+    // The validator counts the plan's actions: as many as the JSON lists.
+    let json = std::fs::read_to_string(dir.join("plan.json")).expect("JSON plan");
+    let actions = serde_json::from_str::<serde_json::Value>(&json).expect("JSON")["actions"]
+        .as_array()
+        .expect("an actions array")
+        .len();
+    assert!(actions > 0);
     for plan in ["plan.json", "plan.ipc"] {
         let (code, out, err) = run(&dir, &["validate", "--plan", plan, problem]);
         assert_eq!(code, 0, "{plan}: {err}");
         assert!(
-            out.starts_with(&format!("{plan}: valid plan (12 actions")),
+            out.starts_with(&format!("{plan}: valid plan ({actions} actions")),
             "{out}"
         );
         let (code, out, _) = run(

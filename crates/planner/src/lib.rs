@@ -68,6 +68,11 @@
 //!   In one h_add best-first search of a task network, a goal waits only
 //!   for the tasks some ground refinement of which (for their arguments'
 //!   remaining values) changes its ground state variable.
+//!   Without a task network, all searches but three rank open goals before
+//!   threats, by the level of their state variable in the model's
+//!   abstraction hierarchy (Knoblock's, lifted to state-variable symbols as
+//!   FAPE lifts it: a template's changed state variables are at a level no
+//!   lower than those it requires), the most abstract first.
 //!   Unbound variables are flaws only at the end (forward checking).
 //! - **Reachability**: the primitive templates are grounded over their typed
 //!   variables (filtered by their binding and table constraints, capped at

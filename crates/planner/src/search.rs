@@ -173,7 +173,7 @@ fn goto(
 /// portfolio that does not defer them solves, see [`members`]). Ranking them
 /// with the other flaws by resolver count instead solved only 9 of those 18.
 ///
-/// [`FlawOrder`] changes three of these rules, and how resolvers are
+/// [`FlawOrder`] changes four of these rules, and how resolvers are
 /// counted ([`FlawOrder::exact_counts`]).
 fn select(
     plan: &mut PartialPlan<'_>,
@@ -269,12 +269,15 @@ fn deferred_threat(plan: &PartialPlan<'_>, order: FlawOrder, f: &Flaw) -> Option
 /// The class and start of [`SelectionKey`] for a flaw that is not forced.
 fn flaw_class(plan: &PartialPlan<'_>, order: FlawOrder, f: &Flaw) -> (u8, i64) {
     match f {
-        _ if deferred_threat(plan, order, f).is_some() => (5, 0),
-        Flaw::ConflictingAssertions(..) => (1, 0),
-        Flaw::UnsupportedAssertion(_) if order.goals_first => (2, 0),
-        Flaw::UnsupportedAssertion(a) if order.goals_by_time => (3, plan.earliest_need(*a)),
-        Flaw::UnrefinedTask(t) => (3, plan.earliest_start(*t)),
-        _ => (4, 0),
+        _ if deferred_threat(plan, order, f).is_some() => (6, 0),
+        Flaw::UnsupportedAssertion(a) if order.goals_by_abstraction => {
+            (1, i64::from(plan.abstraction_level(*a)))
+        }
+        Flaw::ConflictingAssertions(..) => (2, 0),
+        Flaw::UnsupportedAssertion(_) if order.goals_first => (3, 0),
+        Flaw::UnsupportedAssertion(a) if order.goals_by_time => (4, plan.earliest_need(*a)),
+        Flaw::UnrefinedTask(t) => (4, plan.earliest_start(*t)),
+        _ => (5, 0),
     }
 }
 
@@ -282,10 +285,11 @@ fn flaw_class(plan: &PartialPlan<'_>, order: FlawOrder, f: &Flaw) -> (u8, i64) {
 /// it viable; `None` where [`select`] did not probe it (exact counts only).
 type Probed = Vec<Option<bool>>;
 
-/// How [`select`] ranks a flaw, least first: its class (forced, threat,
-/// goal when goals come first, task (and goal when goals rank by time),
-/// other, deferred threat), the earliest start of a task (or time a goal is
-/// needed), the number of resolvers.
+/// How [`select`] ranks a flaw, least first: its class (forced, goal when
+/// goals rank by abstraction, threat, goal when goals come first, task (and
+/// goal when goals rank by time), other, deferred threat), the abstraction
+/// level of a goal's state variable or the earliest start of a task (or
+/// time a goal is needed), the number of resolvers.
 type SelectionKey = (u8, i64, usize);
 
 /// How [`select`] departs from its default order.
@@ -320,6 +324,13 @@ struct FlawOrder {
     /// change its ground state variable
     /// ([`PartialPlan::set_goals_wait_by_arguments`]).
     goals_wait_by_arguments: bool,
+    /// Open goals come before threats (and tasks), the more abstract state
+    /// variables' first (their level in the abstraction hierarchy), then by
+    /// resolver count: FAPE's `ogf` and `abs` flaw comparators. Linking the
+    /// goals of a level first leaves the actions that serve them to bring
+    /// in the goals of the levels below, so the plan is built top down
+    /// (see `members` for what it solves).
+    goals_by_abstraction: bool,
 }
 
 impl FlawOrder {
@@ -330,6 +341,7 @@ impl FlawOrder {
         goals_wait: true,
         exact_counts: false,
         goals_wait_by_arguments: false,
+        goals_by_abstraction: false,
     };
 }
 
@@ -570,6 +582,17 @@ impl Member {
             ..Member::new(Strategy::BestFirst, ranking, FlawOrder::DEFAULT)
         }
     }
+    /// The same search with open goals ranked by abstraction
+    /// ([`FlawOrder::goals_by_abstraction`]).
+    fn by_abstraction(self) -> Member {
+        Member {
+            order: FlawOrder {
+                goals_by_abstraction: true,
+                ..self.order
+            },
+            ..self
+        }
+    }
 }
 
 /// The searches `config` asks for: one per strategy and ranking (best-first
@@ -665,12 +688,42 @@ impl Member {
 ///   h_add dive stays: without it, seven rovers problems of the whole
 ///   corpus that it solves alone in 0.1–1.6 s were lost at 10 s; with it,
 ///   61 of the 82 (the 75 and those seven) are solved at 20 s against 55,
-///   none lost. A seventh search, h_add best-first with goals ranked by
-///   time, takes quarter turns: alone it solves
-///   satellite_ipc4_timewindows p05 in 0.03 s (FAPE 6.1 s), which no other
-///   search does in 8 s, and none of the other 15 flat problems of the 141
-///   unsolved at 60 s; in the place of h_add at weight 1 it lost
-///   docks-flat.2.
+///   none lost. A seventh search, h_add best-first, takes quarter turns.
+///   It ranked goals by time: alone it solved satellite_ipc4_timewindows
+///   p05 in 0.03 s (FAPE 6.1 s), which no other search did in 8 s, and
+///   none of the other 15 flat problems of the 141 unsolved at 60 s; in
+///   the place of h_add at weight 1 it lost docks-flat.2. It now ranks
+///   them by abstraction (next item), and solves p05 in 995 nodes (0.07 s)
+///   and p04 in 2 179 (0.19 s), alone at 8 s.
+/// - without one, every search but the first and the exact-counts one ranks
+///   open goals before threats by abstraction
+///   ([`FlawOrder::goals_by_abstraction`]), and a ninth, open flaws at
+///   weight 2, keeps the usual order. Measured at 10 s on the 71 problems
+///   of the 141 without a task network (the 56 whose domain has no
+///   methods, and 15 of docks, handover, international-travel and
+///   turnandopen_ipc8): 61 solved instead of 51, none lost. Gained:
+///   library p3_3 (1.5 s) and driverlog p02 (5.3 s), which FAPE solves and
+///   no search did in 60 s; driverlog p01 and turnandopen_ipc8 p00 and p01
+///   (5.3, 2.8 and 7.1 s; FAPE reaches its 60 s limit on each);
+///   airport_ipc4 p03 and its time-window variant, blocks p05-0,
+///   docks-flat.3 and satellite_ipc8 p04 (0.2 to 9.8 s; 17 to 56 s at
+///   60 s before). Alone, h_add at weight 1 by abstraction solves library p3_3
+///   in 3 745 nodes, open flaws at weight 2 driverlog p02 in 836. With every
+///   search by abstraction: 58 of the 71, docks-hier-pers.2, satellite_ipc8
+///   p05 and tms p03 lost, which the first search solves in the usual order
+///   (all but satellite_ipc8 p05, solved by open flaws at weight 2 in 1 589
+///   nodes); with all but the first: 59 (satellite_ipc8 p05 lost); all but
+///   the first and the fourth: 60, but driverlog p02 not solved in 10 s.
+///   The exact-counts search solves tms p05 alone in the usual order in
+///   2 644 nodes (1.6 s), not by abstraction in 30 s; in the portfolio at
+///   60 s, tms p05 was lost with that search by abstraction and took 54 s
+///   without.
+///   Goals ranked by abstraction after the threats (only among goals)
+///   solve neither library p3_3 nor driverlog p02 in 20 s. With a task
+///   network, goals ranked by abstraction after the threats in every
+///   search lost seven problems at 10 s (blocks full-hier p04-1 and
+///   p05-1, hiking p1-2-8, race move_obj2 and move_obj2b, brackets.2,
+///   satellite_ipc8-hier p03) and gained dwr.5.
 /// - in both, a last search counts each flaw's resolvers exactly
 ///   ([`FlawOrder::exact_counts`]), on quarter turns: h_add best-first with
 ///   a task network, h_add at weight 1 without one. Alone it solves
@@ -729,23 +782,25 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
         } else {
             vec![
                 best_first(Ranking::HAdd),
-                Member::weighted(Ranking::OpenFlaws, 1),
-                Member::weighted(Ranking::HAdd, 1),
-                Member::weighted(Ranking::OpenFlaws, 2),
-                dive(FlawOrder::DEFAULT),
+                Member::weighted(Ranking::OpenFlaws, 1).by_abstraction(),
+                Member::weighted(Ranking::HAdd, 1).by_abstraction(),
+                Member::weighted(Ranking::OpenFlaws, 2).by_abstraction(),
+                dive(FlawOrder::DEFAULT).by_abstraction(),
                 dive(FlawOrder {
                     defer_threats: false,
                     ..FlawOrder::DEFAULT
-                }),
+                })
+                .by_abstraction(),
                 Member {
                     quarter_turns: true,
-                    ..Member::new(Strategy::BestFirst, Ranking::HAdd, goals_by_time)
+                    ..best_first(Ranking::HAdd).by_abstraction()
                 },
                 Member {
                     order: exact_counts,
                     quarter_turns: true,
                     ..Member::weighted(Ranking::HAdd, 1)
                 },
+                Member::weighted(Ranking::OpenFlaws, 2),
             ]
         };
     }
@@ -1150,6 +1205,76 @@ action visit() {
         let solved = nodes_alone(model, solver, budget);
         assert!(solved.is_some(), "{solver:?}: {solved:?}");
         assert_eq!(nodes_alone(model, other, budget), None, "{other:?}");
+    }
+
+    /// A delivery: `unload` needs the truck at p2 and changes `loaded` and
+    /// `delivered`; `load` needs it at p1; `drive` changes only `at`.
+    const DELIVERY: &str = "
+type Place;
+instance Place p1, p2;
+fluent Place at;
+fluent boolean loaded;
+fluent boolean delivered;
+action drive(Place a, Place b) { duration := 2; [all] at == a :-> b; };
+action load() { duration := 1; [all] at == p1; [all] loaded == false :-> true; };
+action unload() {
+  duration := 1;
+  [all] at == p2;
+  [all] loaded == true :-> false;
+  [end] delivered := true;
+};
+[start] at := p1;
+[start] loaded := false;
+[start] delivered := false;
+[end] delivered == true;
+";
+
+    /// `loaded` and `delivered` change together, and both need `at`, which
+    /// no action that changes `at` needs in turn: they share the top level,
+    /// `at` is below.
+    #[test]
+    fn the_abstraction_hierarchy_puts_what_an_action_requires_below_what_it_changes() {
+        let m = model(DELIVERY);
+        let prep = Prepared::new(&m).expect("supported");
+        let level = |name: &str| {
+            let sv = m
+                .state_variables()
+                .iter()
+                .position(|sv| sv.name == name)
+                .expect("declared");
+            prep.abstraction_level[sv]
+        };
+        assert_eq!(level("loaded"), 0);
+        assert_eq!(level("delivered"), 0);
+        assert_eq!(level("at"), 1);
+    }
+
+    /// Flat problems that FAPE solves and that no search in the usual order
+    /// solved in 60 s (measured in release, each search alone at 10 s): with
+    /// goals ranked by abstraction, h_add at weight 1 solves library p3_3 in
+    /// 3 745 nodes and open flaws at weight 2 driverlog p02 in 836; in the
+    /// usual order neither does in 10 s.
+    #[test]
+    fn goals_by_abstraction_solve_library_p3_3_and_driverlog_p02() {
+        for (folder, domain, problem, usual, budget) in [
+            (
+                "library",
+                "libraryflat.dom.anml",
+                "libraryflat.p3_3.pb.anml",
+                Member::weighted(Ranking::HAdd, 1),
+                5_000,
+            ),
+            (
+                "driverlog_ipc8",
+                "driverlog_ipc8.dom.anml",
+                "driverlog_ipc8.p02.pb.anml",
+                Member::weighted(Ranking::OpenFlaws, 2),
+                1_500,
+            ),
+        ] {
+            let m = crate::flaws::tests::corpus_model(folder, domain, problem);
+            solves_where_the_other_does_not(&m, usual.by_abstraction(), usual, budget);
+        }
     }
 
     /// handover-hier.4 (which FAPE fails to load): h_add best-first alone

@@ -58,6 +58,9 @@ pub(crate) struct Prepared<'m> {
     pub(crate) reach: Option<crate::heuristic::Reachability>,
     /// Per action template: the table of its reachable parameter groundings.
     reachable_table: Vec<Option<u32>>,
+    /// Per state variable: its level in the abstraction hierarchy (see
+    /// [`abstraction_levels`]).
+    pub(crate) abstraction_level: Vec<u32>,
 }
 
 /// The templates that may refine `task` (its methods and its primitive
@@ -168,6 +171,59 @@ fn task_change_delays(model: &Model) -> Vec<Vec<Option<i64>>> {
         }
     }
     delays
+}
+
+/// Per state variable, its level in the model's abstraction hierarchy, 0
+/// the most abstract: Knoblock's ordered-monotonicity hierarchy ("Automatically
+/// generating abstractions for planning", 1994), lifted to state-variable
+/// symbols as FAPE lifts it. A template that changes `x` puts `x` at a level
+/// no lower than every other state variable it changes or requires, so the
+/// strongly connected components of that relation, in topological order,
+/// are the levels (one per component; components the relation does not
+/// order keep the order Tarjan's algorithm finds): achieving a goal of
+/// level k brings in goals of level k and greater only, never of a more
+/// abstract one.
+fn abstraction_levels(model: &Model) -> Vec<u32> {
+    let mut graph = petgraph::graph::DiGraph::<(), ()>::new();
+    let nodes: Vec<_> = model
+        .state_variables()
+        .iter()
+        .map(|_| graph.add_node(()))
+        .collect();
+    let chronicles = model
+        .actions()
+        .iter()
+        .map(|a| &a.chronicle)
+        .chain(model.methods().iter().map(|m| &m.chronicle));
+    for ch in chronicles {
+        let changed: Vec<usize> = ch
+            .all_assertions()
+            .filter(|a| a.is_change())
+            .map(|a| a.state_variable.state_variable.index())
+            .collect();
+        let required: Vec<usize> = ch
+            .all_assertions()
+            .filter(|a| a.needs_support())
+            .map(|a| a.state_variable.state_variable.index())
+            .collect();
+        for &x in &changed {
+            for &y in changed.iter().chain(&required) {
+                if x != y {
+                    graph.update_edge(nodes[x], nodes[y], ());
+                }
+            }
+        }
+    }
+    // Tarjan lists the components sinks first (reverse topological order).
+    let components = petgraph::algo::tarjan_scc(&graph);
+    let top = components.len().saturating_sub(1);
+    let mut level = vec![0; nodes.len()];
+    for (k, component) in components.iter().enumerate() {
+        for x in component {
+            level[x.index()] = (top - k) as u32;
+        }
+    }
+    level
 }
 
 /// Per task: the tasks its refinements may bring in, transitively, itself
@@ -388,6 +444,7 @@ impl<'m> Prepared<'m> {
             freely_motivated,
             reach,
             reachable_table,
+            abstraction_level: abstraction_levels(model),
         })
     }
 
@@ -823,6 +880,12 @@ impl<'m> PartialPlan<'m> {
     /// nothing bounds it from below).
     pub(crate) fn earliest_start(&self, t: usize) -> i64 {
         self.earliest(Time::at(self.tasks[t].task.start))
+    }
+
+    /// The abstraction level of assertion `a`'s state variable (0 the most
+    /// abstract, see [`abstraction_levels`]).
+    pub(crate) fn abstraction_level(&self, a: usize) -> u32 {
+        self.prep.abstraction_level[self.symbol(a).index()]
     }
 
     /// The earliest time at which assertion `a` may start (`i64::MIN` when

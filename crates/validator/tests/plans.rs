@@ -211,24 +211,76 @@ fn text(v: &PlanValue) -> String {
 /// The ground state variables an action's assertions are on, with whether
 /// it changes them.
 fn touched(model: &Model, a: &PlanAction) -> Vec<(String, bool)> {
+    assertions_of(model, a)
+        .into_iter()
+        .map(|(sv, change, _)| (sv, change))
+        .collect()
+}
+
+/// Each assertion of an action: its ground state variable, whether it is a
+/// change, and the assertion itself, ground (interval relative to the
+/// action's start and end, values).
+fn assertions_of(model: &Model, a: &PlanAction) -> Vec<(String, bool, String)> {
     let (ch, _) = template(model, a);
     let values = &a.instance.as_ref().expect("instance").variables;
+    let term = |t: &Term| match t {
+        Term::Var(v) => text(&values[v.index()]),
+        Term::Value(chronicle::Value::Object(o)) => model.object(*o).name.clone(),
+        Term::Value(v) => format!("{v:?}"),
+    };
+    let time = |t: chronicle::Time| {
+        let at = if t.timepoint == ch.start {
+            "start".to_owned()
+        } else if t.timepoint == ch.end {
+            "end".to_owned()
+        } else {
+            format!("t{}", t.timepoint.index())
+        };
+        format!("{at}{:+}", t.offset)
+    };
     ch.all_assertions()
         .map(|x| {
-            let args: Vec<String> = x
-                .state_variable
-                .args
-                .iter()
-                .map(|t| match t {
-                    Term::Var(v) => text(&values[v.index()]),
-                    Term::Value(chronicle::Value::Object(o)) => model.object(*o).name.clone(),
-                    Term::Value(v) => format!("{v:?}"),
-                })
-                .collect();
+            let args: Vec<String> = x.state_variable.args.iter().map(term).collect();
             let name = &model.state_variable(x.state_variable.state_variable).name;
-            (format!("{name}({})", args.join(", ")), x.is_change())
+            let ground = format!(
+                "[{}, {}] {:?} :-> {}",
+                time(x.start),
+                time(x.end),
+                x.start_value().as_ref().map(term),
+                term(&x.end_value())
+            );
+            (
+                format!("{name}({})", args.join(", ")),
+                x.is_change(),
+                ground,
+            )
         })
         .collect()
+}
+
+/// Whether exchanging `a` and `b` leaves every timeline they share as it
+/// was: equal durations, and the same ground assertions on each state
+/// variable both touch. Such an exchange may keep the plan valid, so it is
+/// no corruption: two equal actions (rovers-hier p03 repeats
+/// `navigate(rover1, waypoint0, waypoint1)`) leave the same timed actions,
+/// and two `communicate_*_data` of rovers p01 each hold the lander's
+/// channel for 5 with everything they need already there.
+fn commute(model: &Model, a: &PlanAction, b: &PlanAction) -> bool {
+    let (xa, xb) = (assertions_of(model, a), assertions_of(model, b));
+    let on = |xs: &[(String, bool, String)], sv: &str| {
+        let mut v: Vec<String> = xs
+            .iter()
+            .filter(|(s, ..)| s == sv)
+            .map(|(.., g)| g.clone())
+            .collect();
+        v.sort();
+        v
+    };
+    a.end - a.start == b.end - b.start
+        && xa
+            .iter()
+            .filter(|(sv, ..)| xb.iter().any(|(s, ..)| s == sv))
+            .all(|(sv, ..)| on(&xa, sv) == on(&xb, sv))
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -349,20 +401,14 @@ fn reorders(case: &Case) -> Vec<Mutation> {
     for (n, a) in primitives.iter().enumerate() {
         let ta = touched(&case.model, a);
         for b in &primitives[n + 1..] {
-            // Exchanging two equal actions (a plan may repeat one, as
-            // rovers-hier p03 repeats `navigate(rover1, waypoint0,
-            // waypoint1)`) leaves the same timed actions: no corruption.
-            let equal = a.name == b.name
-                && a.arguments == b.arguments
-                && a.end - a.start == b.end - b.start;
-            if b.start <= a.start || equal {
+            if b.start <= a.start {
                 continue;
             }
             let tb = touched(&case.model, b);
             let conflicting = ta
                 .iter()
                 .any(|(x, cx)| tb.iter().any(|(y, cy)| x == y && (*cx || *cy)));
-            if !conflicting {
+            if !conflicting || commute(&case.model, a, b) {
                 continue;
             }
             let delta = b.start - a.start;
