@@ -52,7 +52,8 @@ pub fn parse_files(sources: &Sources, files: &[FileId]) -> (Vec<Document>, Vec<D
 pub enum Lowered {
     /// The model, with no error (warnings were printed).
     Model(Box<chronicle::Model>),
-    /// The input has errors or constructs not supported yet (exit 1).
+    /// The input has errors or constructs not supported yet (`chronicle`
+    /// exits 1, `plan` 2).
     Invalid,
     /// A file could not be read (exit 2).
     Unreadable,

@@ -4,9 +4,9 @@ use std::process::ExitCode;
 
 /// No error (warnings allowed); for `plan`, a plan was found.
 pub const OK: u8 = 0;
-/// The input has errors; for `plan`, proved unsolvable; for `stnu check`, not controllable.
+/// The input has errors (`check`, `chronicle`); for `plan`, proved unsolvable; for `stnu check`, not controllable.
 pub const FAILED: u8 = 1;
-/// Usage or I/O problem, or input that cannot be read at all.
+/// Usage or I/O problem, or input that cannot be read at all; for `plan` and `validate`, any input error.
 pub const USAGE: u8 = 2;
 /// A search limit (time or nodes) was reached without an answer.
 pub const LIMIT: u8 = 3;

@@ -125,10 +125,10 @@ fn node_limit_exits_3() {
 }
 
 #[test]
-fn model_errors_exit_1_and_missing_files_exit_2() {
+fn model_errors_and_missing_files_exit_2_not_as_unsolvable() {
     let broken = model("broken.anml", "type A;\ninstance B x;\n");
     let (code, _, err) = plan(&[], &broken);
-    assert_eq!(code, 1);
+    assert_eq!(code, 2);
     assert!(err.contains("cannot find type `B`"), "{err}");
     let (code, _, _) = plan(&[], Path::new("/nonexistent/model.anml"));
     assert_eq!(code, 2);

@@ -94,8 +94,9 @@ enum Expectation {
 pub fn run(args: Args) -> ExitCode {
     let model = match load_and_lower(&args.files) {
         Lowered::Model(model) => model,
-        Lowered::Invalid => return exit::code(exit::FAILED),
-        Lowered::Unreadable => return exit::code(exit::USAGE),
+        // An input error is not a verdict on the problem: 1 is kept for
+        // "proved unsolvable".
+        Lowered::Invalid | Lowered::Unreadable => return exit::code(exit::USAGE),
     };
     let timeout = match args.timeout {
         Some(s) if s.is_finite() && s >= 0.0 => Some(Duration::from_secs_f64(s)),
