@@ -8,7 +8,14 @@ plan it finds with `anml-plan validate`, and prints a per-domain Markdown table:
 problems, solved, median wall time, median actions, beside FAPE's figures.
 
     cargo build --release -p anml-plan
-    python3 bench/corpus.py [--timeout 60] [--all] [--jobs 1] [--csv OUT.csv]
+    python3 bench/corpus.py [--timeout 60] [--all | --list FILE] [--jobs 1]
+                            [--csv OUT.csv] [--binary PATH]
+
+`--list` runs the problems a file names, one corpus-relative path a line,
+`#` lines being comments (`bench/lists/` holds the lists the README's
+figures were measured on); `--binary` runs a saved build instead of
+target/release/anml-plan, to compare two builds on the same problems. The
+table is followed by the problems FAPE solves and this build does not.
 
 Wall times include process start-up, as FAPE's do (its include the JVM's).
 """
@@ -32,6 +39,7 @@ HAS_VALIDATOR = False
 
 
 def run_one(problem, timeout):
+    """Plans one problem in its own process; the row for the CSV."""
     path = os.path.join(CORPUS, problem)
     start = time.monotonic()
     try:
@@ -93,8 +101,13 @@ def main():
     ap.add_argument("--timeout", type=int, default=60)
     ap.add_argument("--all", action="store_true", help="every *.pb.anml of the corpus")
     ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--list", help="the problems named in this file, one a line")
     ap.add_argument("--csv", help="write per-problem results here")
+    ap.add_argument("--binary", help="the anml-plan binary to run")
     args = ap.parse_args()
+    global BINARY
+    if args.binary:
+        BINARY = os.path.abspath(args.binary)
     if not os.path.exists(BINARY):
         sys.exit("build first: cargo build --release -p anml-plan")
     global HAS_VALIDATOR
@@ -108,6 +121,12 @@ def main():
             for f in fs
             if f.endswith(".pb.anml") and "additional" not in d
         )
+    elif args.list:
+        lines = (line.strip() for line in open(args.list))
+        problems = [line for line in lines if line and not line.startswith("#")]
+        missing = [p for p in problems if not os.path.exists(os.path.join(CORPUS, p))]
+        if missing:
+            sys.exit("not in the corpus: %s" % ", ".join(missing))
     else:
         problems = list(fape)
 
@@ -167,6 +186,13 @@ def main():
             "\nOn the %d problems both solve: median wall %.2f s (anml-plan) vs %.2f s (FAPE)."
             % (len(both_ours), median(both_ours), median(both_fape))
         )
+    missed = [
+        r["problem"]
+        for r in results
+        if r["status"] != "solved" and fape.get(r["problem"], {}).get("status") == "solved"
+    ]
+    if missed:
+        print("\nFAPE solves, anml-plan does not (%d): %s" % (len(missed), ", ".join(missed)))
 
 
 if __name__ == "__main__":

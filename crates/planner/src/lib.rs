@@ -72,7 +72,8 @@
 //!   threats, by the level of their state variable in the model's
 //!   abstraction hierarchy (Knoblock's, lifted to state-variable symbols as
 //!   FAPE lifts it: a template's changed state variables are at a level no
-//!   lower than those it requires), the most abstract first.
+//!   lower than those it requires), the most abstract first; with one, a
+//!   search whose goals wait by arguments does so too, before the tasks.
 //!   Unbound variables are flaws only at the end (forward checking).
 //! - **Reachability**: the primitive templates are grounded over their typed
 //!   variables (filtered by their binding and table constraints, capped at

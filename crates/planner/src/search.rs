@@ -616,7 +616,18 @@ impl Member {
 ///   solves alone in 0.4 s with goals waiting for every task, and not in
 ///   20 s by arguments. As its own search: handover-hier.4 in 2.7 s,
 ///   handover-hier.3b in 2.2 s, dwr.5 in 34.5 s, hier.2 in 9.1 s (the
-///   portfolio alone on each).
+///   portfolio alone on each). An eighth, the same search on quarter turns
+///   with open goals before threats and tasks by abstraction
+///   ([`FlawOrder::goals_by_abstraction`]), solves docks-full-hier p0 alone
+///   in 5 644 nodes (0.4 s), which the seventh does not in 40 000 (FAPE
+///   11.1 s; p1 likewise), and does not solve handover-hier.4 in 40 000. At
+///   60 s on the 72 problems of the 141 with a task network: 55 solved
+///   instead of 54, p0 and p1 gained (6.1 and 7.8 s); in the seventh's
+///   place, 54: handover-hier.4 lost. Docks-hier hier.2c and
+///   satellite_ipc8-hier p04, solved in 51 and 43 s without it, took 64 s
+///   with it in a run of their own, in 683 002 and 34 947 nodes instead of
+///   675 277 and 34 202: they are within seconds of the limit either way
+///   (41 and 32 s in the 60 s run of the 141, on a faster day).
 /// - with a task network, the open-flaws dive gives way to an h_add best-first
 ///   search that selects goals first. Measured on the corpus at 20 s with goals
 ///   first in every search: hiking_ipc8-hier p1-2-8 solved (1.2 s) and p1-2-7
@@ -777,6 +788,10 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
                 Member {
                     quarter_turns: true,
                     ..Member::new(Strategy::BestFirst, Ranking::HAdd, by_arguments)
+                },
+                Member {
+                    quarter_turns: true,
+                    ..Member::new(Strategy::BestFirst, Ranking::HAdd, by_arguments).by_abstraction()
                 },
             ]
         } else {
@@ -1280,7 +1295,8 @@ action unload() {
     /// handover-hier.4 (which FAPE fails to load): h_add best-first alone
     /// solves it in 974 nodes when goals wait by arguments, and not in 15 s
     /// when they wait for every task that may change their state
-    /// variable's symbol (measured in release).
+    /// variable's symbol, nor in 40 000 when open goals come first by
+    /// abstraction (measured in release).
     #[test]
     fn goals_waiting_by_arguments_solve_handover_hier_4() {
         let m = crate::flaws::tests::corpus_model(
@@ -1297,6 +1313,28 @@ action unload() {
             ..by_symbol
         };
         solves_where_the_other_does_not(&m, by_arguments, by_symbol, 2_000);
+        solves_where_the_other_does_not(&m, by_arguments, by_arguments.by_abstraction(), 2_000);
+    }
+
+    /// docks-full-hier p0 (FAPE: 11.1 s): the search whose goals wait by
+    /// arguments solves it alone in 5 644 nodes when open goals come first
+    /// by abstraction, and not in 40 000 in the usual order (release).
+    #[test]
+    fn goals_by_abstraction_solve_docks_full_hier_p0_with_a_task_network() {
+        let m = crate::flaws::tests::corpus_model(
+            "docks-full-hier",
+            "docks-full-hier.dom.anml",
+            "docks-full-hier.p0.pb.anml",
+        );
+        let by_arguments = Member::new(
+            Strategy::BestFirst,
+            Ranking::HAdd,
+            FlawOrder {
+                goals_wait_by_arguments: true,
+                ..FlawOrder::DEFAULT
+            },
+        );
+        solves_where_the_other_does_not(&m, by_arguments.by_abstraction(), by_arguments, 8_000);
     }
 
     /// [`select`] with exact counts as first written: every candidate of
