@@ -627,7 +627,8 @@ impl Member {
 ///   satellite_ipc8-hier p04, solved in 51 and 43 s without it, took 64 s
 ///   with it in a run of their own, in 683 002 and 34 947 nodes instead of
 ///   675 277 and 34 202: they are within seconds of the limit either way
-///   (41 and 32 s in the 60 s run of the 141, on a faster day).
+///   (41 and 32 s in a first 60 s run of the 141 with the seventh search by
+///   abstraction instead, on a faster day).
 /// - with a task network, the open-flaws dive gives way to an h_add best-first
 ///   search that selects goals first. Measured on the corpus at 20 s with goals
 ///   first in every search: hiking_ipc8-hier p1-2-8 solved (1.2 s) and p1-2-7
