@@ -582,6 +582,20 @@ impl Member {
             ..Member::new(Strategy::BestFirst, ranking, FlawOrder::DEFAULT)
         }
     }
+    /// h_add best-first whose open goals wait only for the tasks that may
+    /// change their ground state variable
+    /// ([`FlawOrder::goals_wait_by_arguments`]).
+    fn waiting_by_arguments() -> Member {
+        Member::new(
+            Strategy::BestFirst,
+            Ranking::HAdd,
+            FlawOrder {
+                goals_wait_by_arguments: true,
+                ..FlawOrder::DEFAULT
+            },
+        )
+    }
+
     /// The same search with open goals ranked by abstraction
     /// ([`FlawOrder::goals_by_abstraction`]).
     fn by_abstraction(self) -> Member {
@@ -765,9 +779,9 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
             exact_counts: true,
             ..FlawOrder::DEFAULT
         };
-        let by_arguments = FlawOrder {
-            goals_wait_by_arguments: true,
-            ..FlawOrder::DEFAULT
+        let waiting_by_arguments = Member {
+            quarter_turns: true,
+            ..Member::waiting_by_arguments()
         };
         return if hierarchical {
             vec![
@@ -786,14 +800,8 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
                     quarter_turns: true,
                     ..Member::new(Strategy::BestFirst, Ranking::HAdd, exact_counts)
                 },
-                Member {
-                    quarter_turns: true,
-                    ..Member::new(Strategy::BestFirst, Ranking::HAdd, by_arguments)
-                },
-                Member {
-                    quarter_turns: true,
-                    ..Member::new(Strategy::BestFirst, Ranking::HAdd, by_arguments).by_abstraction()
-                },
+                waiting_by_arguments,
+                waiting_by_arguments.by_abstraction(),
             ]
         } else {
             vec![
@@ -1306,13 +1314,7 @@ action unload() {
             "handover-hier.4.pb.anml",
         );
         let by_symbol = Member::new(Strategy::BestFirst, Ranking::HAdd, FlawOrder::DEFAULT);
-        let by_arguments = Member {
-            order: FlawOrder {
-                goals_wait_by_arguments: true,
-                ..FlawOrder::DEFAULT
-            },
-            ..by_symbol
-        };
+        let by_arguments = Member::waiting_by_arguments();
         solves_where_the_other_does_not(&m, by_arguments, by_symbol, 2_000);
         solves_where_the_other_does_not(&m, by_arguments, by_arguments.by_abstraction(), 2_000);
     }
@@ -1327,14 +1329,7 @@ action unload() {
             "docks-full-hier.dom.anml",
             "docks-full-hier.p0.pb.anml",
         );
-        let by_arguments = Member::new(
-            Strategy::BestFirst,
-            Ranking::HAdd,
-            FlawOrder {
-                goals_wait_by_arguments: true,
-                ..FlawOrder::DEFAULT
-            },
-        );
+        let by_arguments = Member::waiting_by_arguments();
         solves_where_the_other_does_not(&m, by_arguments.by_abstraction(), by_arguments, 8_000);
     }
 
