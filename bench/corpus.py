@@ -5,7 +5,9 @@ Runs the release binary on the problems of ../shared/peers/fape-results.csv
 (the first 5 problems of every corpus folder; `--all` runs every *.pb.anml of
 the corpus instead), one process per problem with a time limit, validates every
 plan it finds with `anml-plan validate`, and prints a per-domain Markdown table:
-problems, solved, median wall time, median actions, beside FAPE's figures.
+problems, solved, median wall time, median primitive actions (the plan's
+actions less its methods' non-primitive ones, as FAPE's `num_primitive`
+counts them), beside FAPE's figures.
 
     cargo build --release -p anml-plan
     python3 bench/corpus.py [--timeout 60] [--all | --list FILE] [--jobs 1]
@@ -59,6 +61,7 @@ def run_one(problem, timeout):
     if status == "solved":
         plan = json.loads(proc.stdout)
         row["actions"] = len(plan["actions"])
+        row["primitive_actions"] = sum(1 for a in plan["actions"] if a["primitive"])
         row["makespan"] = plan.get("makespan")
         row["valid"] = validate(path, proc.stdout)
     return row
@@ -134,7 +137,7 @@ def main():
         results = list(pool.map(lambda p: run_one(p, args.timeout), problems))
 
     if args.csv:
-        keys = ["problem", "status", "exit", "wall_s", "actions", "makespan", "valid", "detail"]
+        keys = ["problem", "status", "exit", "wall_s", "actions", "primitive_actions", "makespan", "valid", "detail"]
         with open(args.csv, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
             w.writeheader()
@@ -143,7 +146,7 @@ def main():
     by_domain = {}
     for r in results:
         by_domain.setdefault(r["problem"].split("/")[0], []).append(r)
-    print("| domain | problems | solved | invalid | median s | median actions | FAPE solved | FAPE median s | FAPE median actions |")
+    print("| domain | problems | solved | invalid | median s | median primitive actions | FAPE solved | FAPE median s | FAPE median primitive actions |")
     print("|---|---|---|---|---|---|---|---|---|")
     total = {"n": 0, "ours": 0, "fape": 0, "invalid": 0}
     both_ours, both_fape = [], []
@@ -169,7 +172,7 @@ def main():
                 len(solved),
                 len(invalid),
                 fmt(median([r["wall_s"] for r in solved])),
-                fmt(median([r["actions"] for r in solved]), 1),
+                fmt(median([r["primitive_actions"] for r in solved]), 1),
                 len(fsolved) if frows else "-",
                 fmt(median([float(f["wall_s"]) for f in fsolved])),
                 fmt(median([int(f["num_primitive"]) for f in fsolved]), 1),

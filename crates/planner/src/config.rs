@@ -25,10 +25,11 @@ pub enum Strategy {
     /// best-first in the usual flaw order, open-flaws best-first with open
     /// goals ranked with the tasks by time, h_add best-first with open goals
     /// before tasks and task costs ([`Ranking::HAddTasks`]), the h_add
-    /// dive, a bounded h_add dive with open goals before tasks, and, on
-    /// quarter turns, h_add best-first counting resolvers exactly (each
-    /// candidate applied) and h_add best-first whose open goals wait only
-    /// for the tasks that may change their ground state variable; a flat
+    /// dive, a bounded h_add dive with open goals before tasks, h_add
+    /// best-first counting resolvers exactly (each candidate applied), and,
+    /// on quarter turns, two h_add best-first searches whose open goals wait
+    /// only for the tasks that may change their ground state variable (the
+    /// second with open goals first by abstraction level); a flat
     /// problem has h_add
     /// best-first, open flaws at weights 1 and 2, h_add at weight 1, the
     /// h_add dive, an h_add dive that does not defer threats, and, on quarter

@@ -86,13 +86,13 @@ fn the_strategy_portfolio_solves_what_the_dives_solve() {
     );
     let dive = nodes_with(&logistics, Strategy::DepthFirst, Ranking::HAdd, 1_000);
     assert!(dive.is_some());
-    assert!(nodes_with(&logistics, Strategy::BestFirst, Ranking::Portfolio, 10_000).is_none());
-    // Of the five searches, the h_add dive does a quarter of each
-    // best-first search's work per round, and its deep nodes cost more
-    // than their shallow ones: the portfolio needs about 42 times its nodes
-    // (8 760 against 210, measured in release).
-    let portfolio = nodes_with(&logistics, Strategy::Portfolio, Ranking::Portfolio, 10_000);
-    assert!(portfolio.is_some_and(|n| n <= 48 * dive.unwrap_or(0)));
+    assert!(nodes_with(&logistics, Strategy::BestFirst, Ranking::Portfolio, 12_000).is_none());
+    // Of the eight searches, the h_add dive does a quarter of a best-first
+    // search's work per round, and its deep nodes cost more than their
+    // shallow ones: the portfolio needs about 48 times its nodes (10 025
+    // against 210, measured in release).
+    let portfolio = nodes_with(&logistics, Strategy::Portfolio, Ranking::Portfolio, 12_000);
+    assert!(portfolio.is_some_and(|n| n <= 55 * dive.unwrap_or(0)));
 }
 
 /// Whether the default portfolio solves the corpus problem within `budget`
@@ -151,16 +151,30 @@ fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() 
 }
 
 #[test]
+fn the_portfolio_of_a_task_network_gives_its_exact_counts_search_full_turns() {
+    // docks-hier hier.2: of the portfolio's searches only the one that
+    // counts resolvers exactly solves it in 60 s, alone in 4 640 nodes. The
+    // portfolio solves it in 46 732 nodes with that search on full turns,
+    // in 138 242 on quarter turns (measured in release).
+    assert!(portfolio_solves(
+        "docks-hier",
+        "hier.dom.anml",
+        "hier.2.pb.anml",
+        60_000
+    ));
+}
+
+#[test]
 fn the_portfolio_of_a_task_network_ranks_goals_with_tasks_by_time_in_one_search() {
     // tms-hier p05: the portfolio, whose second search ranks open goals
     // with the unrefined tasks by the earliest time each is needed, solves
-    // it in 5 175 nodes (that search alone in 1 288); best-first in the
+    // it in 6 850 nodes (that search alone in 1 288); best-first in the
     // usual flaw order, h_add and open flaws interleaved, does not within
-    // 6 500, nor either alone within 8 000 (measured in release).
+    // 12 000, nor either alone within 8 000 (measured in release).
     let (best_first, portfolio) = best_first_and_portfolio(
         ("tms-hier", "tmshier.dom.anml", "tmshier.p05.pb.anml"),
         Ranking::Portfolio,
-        6_500,
+        8_000,
     );
     assert!(best_first.is_none());
     assert!(portfolio.is_some());
