@@ -756,13 +756,16 @@ impl Member {
 ///   task network it solves docks-hier hier.2, hier.2b and hier.2c, which
 ///   FAPE solves (12.8, 11.4 and 3.6 s) and no other search does in 60 s:
 ///   on quarter turns it had a twentieth of the portfolio's work, and
-///   hier.2c took 51 s or more (the limit, some runs). At 60 s on the 72
-///   problems of the 141 with a task network, paired runs of one build:
+///   hier.2c took 51 s or more (the limit in some runs). At 60 s on the 72
+///   problems of the 141 with a task network, one build run twice:
 ///   57 solved on full turns against 56, hier.2c gained (16.0 s), none
 ///   lost; hier.2 3.2 s instead of 12.1, hier.2b 12.4 instead of 39.5; the
 ///   others' share of the work falls by an eighth, and satellite_ipc8-hier
 ///   p04 took 51.6 s instead of 42.5, p05 25.0 instead of 16.1, tms-hier
-///   p06 33.0 instead of 25.0. Alone it solves
+///   p06 33.0 instead of 25.0. A trade-off at a short limit: at 10 s on the
+///   301 problems with methods, 90 solved against 94 (hier.2 gained; five
+///   lost that took 7.6 to 9.5 s, docks-full-hier p0 and p1 among them).
+///   Alone it solves
 ///   docks-hier hier.2 in 4 640 nodes and docks-flat.3 in 1 406 (FAPE: 185
 ///   and 58 expansions), which no other search solved in 60 s (docks-flat.3
 ///   not in 300 s, 2.6 million nodes). With exact counts in every search
