@@ -753,8 +753,8 @@ impl Member {
 /// - in both, a last search counts each flaw's resolvers exactly
 ///   ([`FlawOrder::exact_counts`]): h_add best-first with a task network,
 ///   on full turns, h_add at weight 1 without one, on quarter turns. With a
-///   task network it solves docks-hier hier.2, hier.2b and hier.2c, which
-///   FAPE solves (12.8, 11.4 and 3.6 s) and no other search does in 60 s:
+///   task network it is the search that solved docks-hier hier.2, hier.2b
+///   and hier.2c in every run of the portfolio (FAPE 12.8, 11.4 and 3.6 s):
 ///   on quarter turns it had a twentieth of the portfolio's work, and
 ///   hier.2c took 51 s or more (the limit in some runs). At 60 s on the 72
 ///   problems of the 141 with a task network, one build run twice:
