@@ -92,7 +92,7 @@ fn the_strategy_portfolio_solves_what_the_dives_solve() {
     // shallow ones: the portfolio needs about 48 times its nodes (10 025
     // against 210, measured in release).
     let portfolio = nodes_with(&logistics, Strategy::Portfolio, Ranking::Portfolio, 12_000);
-    assert!(portfolio.is_some_and(|n| n <= 55 * dive.unwrap_or(0)));
+    assert!(portfolio.is_some_and(|n| n <= 48 * dive.unwrap_or(0)));
 }
 
 /// Whether the default portfolio solves the corpus problem within `budget`
