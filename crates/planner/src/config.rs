@@ -16,6 +16,16 @@ pub enum Strategy {
     BestFirst,
     /// Depth-first, best resolver first.
     DepthFirst,
+    /// FAPE's search of an entirely hierarchical problem (every action
+    /// `motivated`): a depth-first dive that ranks children by open flaws,
+    /// refines the flaw about the earliest time first (threats, then tasks,
+    /// then goals, at the same time), and supports an open goal by a causal
+    /// link or by committing it to an open task whose ground refinements may
+    /// change its state variable, never by inserting a `motivated` action.
+    /// The ranking is ignored. Where some action is not motivated, a plan
+    /// whose supporter is a motivated action below an inserted one is not
+    /// found.
+    FrontToBack,
     /// Both, each in its own search, interleaved; the first answer wins.
     /// Depth-first dives solve big problems of FAPE's corpus that
     /// best-first does not finish (logistics and satellite hierarchies),
@@ -25,7 +35,8 @@ pub enum Strategy {
     /// best-first in the usual flaw order, open-flaws best-first with open
     /// goals ranked with the tasks by time, h_add best-first with open goals
     /// before tasks and task costs ([`Ranking::HAddTasks`]), the h_add
-    /// dive, a bounded h_add dive with open goals before tasks, h_add
+    /// dive (when every action is `motivated`, the [`Strategy::FrontToBack`]
+    /// search instead), a bounded h_add dive with open goals before tasks, h_add
     /// best-first counting resolvers exactly (each candidate applied), and,
     /// on quarter turns, two h_add best-first searches whose open goals wait
     /// only for the tasks that may change their ground state variable (the

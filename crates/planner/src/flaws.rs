@@ -1,6 +1,9 @@
 //! The seed's flaws of a partial plan and their resolvers: nonrefined tasks,
 //! nonsupported assertions, conflicting assertions; plus FAPE's unmotivated
-//! actions and, at the end, unbound variables (forward checking).
+//! actions and support by a future task (a goal committed to an open task),
+//! and, at the end, unbound variables (forward checking).
+
+use std::collections::HashMap;
 
 use chronicle::{Constraint, Delay, Term, Time, Value};
 use serde::Serialize;
@@ -19,7 +22,8 @@ pub enum Flaw {
     /// variable in time: until then its supporter may come from a
     /// refinement, which linking it now would reach only through an
     /// inserted action motivated later
-    /// ([`PartialPlan::set_goals_wait`]).
+    /// ([`PartialPlan::set_goals_wait`]). One committed to a task
+    /// ([`Resolver::CommitToTask`]) is listed once that task is refined.
     UnsupportedAssertion(usize),
     /// Two assertions may conflict in some ground instance of the plan.
     ConflictingAssertions(usize, usize),
@@ -64,6 +68,16 @@ pub enum Resolver {
         /// The supported assertion.
         supported: usize,
     },
+    /// Commit the assertion to an open task that may change its state
+    /// variable in time: the task's refinements must bring its supporter
+    /// (FAPE's support by a future task), and the goal waits until the task
+    /// is refined.
+    CommitToTask {
+        /// The task.
+        task: usize,
+        /// The supported assertion.
+        supported: usize,
+    },
     /// Add one conjunction of separation constraints (temporal or binding).
     Separate {
         /// The conjunction, on the plan's ids.
@@ -95,6 +109,10 @@ pub enum Resolver {
     },
 }
 
+/// Per task index, its ground change set once built (see
+/// [`PartialPlan::task_change_set`]; `None`: the analysis does not say).
+type TaskChangeSets = HashMap<usize, Option<Vec<u64>>>;
+
 impl PartialPlan<'_> {
     /// The flaws of the partial plan: threats between assertions on one
     /// ground state variable, unsupported assertions, unrefined tasks,
@@ -118,43 +136,28 @@ impl PartialPlan<'_> {
         // state variable (`changed_key`, `task_change_set`, each task's set
         // built once per listing and only when a goal asks; `None`: the
         // analysis does not say).
-        let open_tasks: Vec<(chronicle::TimepointId, usize, usize)> = self
-            .tasks
-            .iter()
-            .enumerate()
-            .filter(|(_, t)| self.goals_wait && t.refined_by.is_none())
-            .map(|(k, t)| (t.task.start, t.task.task.index(), k))
-            .collect();
-        let mut sets: Vec<Option<Option<Vec<u64>>>> = vec![None; open_tasks.len()];
+        let open_tasks: Vec<usize> = if self.goals_wait {
+            self.open_tasks()
+        } else {
+            Vec::new()
+        };
+        let mut sets = TaskChangeSets::new();
         for i in 0..self.assertions.len() {
             let a = &self.assertions[i];
             if !a.needs_support || a.link.is_some() {
                 continue;
             }
-            let (sv, needed_at) = (self.symbol(i).index(), a.assertion.start);
-            let key = if self.goals_wait_by_arguments && !open_tasks.is_empty() {
-                self.changed_key(i)
-            } else {
-                None
-            };
-            let mut waits = false;
-            for (n, &(start, task, k)) in open_tasks.iter().enumerate() {
-                let may_change = match key {
-                    Some(Some(bit)) => sets[n]
-                        .get_or_insert_with(|| self.task_change_set(k))
-                        .as_ref()
-                        .is_none_or(|set| set[bit / 64] & (1 << (bit % 64)) != 0),
-                    Some(None) => false,
-                    None => true,
-                };
-                if may_change
-                    && self.prep.task_change_delays[task][sv]
-                        .is_some_and(|delay| self.may_follow_by(start, needed_at, delay))
-                {
-                    waits = true;
-                    break;
+            // A committed goal waits for its task's refinement only.
+            if let Some(t) = a.committed_to {
+                if self.tasks[t].refined_by.is_some() {
+                    flaws.push(Flaw::UnsupportedAssertion(i));
                 }
+                continue;
             }
+            let waits = !open_tasks.is_empty()
+                && !self
+                    .tasks_that_may_support(i, &open_tasks, 1, &mut sets)
+                    .is_empty();
             if !waits {
                 flaws.push(Flaw::UnsupportedAssertion(i));
             }
@@ -389,9 +392,17 @@ impl PartialPlan<'_> {
     /// The candidate resolvers of `flaw`, in order of preference (least
     /// commitment first). Cheap filters only: applying one may still fail.
     pub fn resolvers(&mut self, flaw: &Flaw) -> Vec<Resolver> {
+        self.resolvers_up_to(flaw, usize::MAX)
+    }
+
+    /// The resolvers of `flaw`, but of an open goal's causal links and
+    /// commitments (never penalised in the search) only the first `limit`:
+    /// enough to tell whether the goal is forced (`limit` 2) without checking
+    /// every candidate. All of them when fewer than `limit` come back.
+    pub(crate) fn resolvers_up_to(&mut self, flaw: &Flaw, limit: usize) -> Vec<Resolver> {
         match *flaw {
             Flaw::UnrefinedTask(t) => self.refinements(t),
-            Flaw::UnsupportedAssertion(a) => self.supports(a),
+            Flaw::UnsupportedAssertion(a) => self.supports(a, limit),
             Flaw::ConflictingAssertions(i, j) => {
                 let disjuncts = self.separations(i, j).unwrap_or_default();
                 // Each atom is checked alone against the current network
@@ -661,21 +672,53 @@ impl PartialPlan<'_> {
             .map(|(b, _)| b)
     }
 
-    fn supports(&self, a: usize) -> Vec<Resolver> {
+    /// The resolvers of open goal `a`: causal links, then commitments to
+    /// open tasks (when goals commit), then new supporters (when goals
+    /// commit, of actions that are not `motivated` only). A goal committed
+    /// to a task that is now refined takes its supporter from that
+    /// refinement: links from its assertions and commitments to its open
+    /// subtasks only.
+    fn supports(&mut self, a: usize, limit: usize) -> Vec<Resolver> {
         let alpha = &self.assertions[a].assertion;
         let Some(needed) = alpha.start_value() else {
             return Vec::new();
         };
         let symbol = alpha.state_variable.state_variable;
+        let committed = self.assertions[a].committed_to;
         let mut out: Vec<Resolver> = self
             .link_candidates(a)
+            .filter(|&b| committed.is_none_or(|t| self.descends_from(self.assertions[b].owner, t)))
+            .take(limit)
             .map(|b| Resolver::Link {
                 supporter: b,
                 supported: a,
             })
             .collect();
+        if self.goals_commit && out.len() < limit {
+            let candidates: Vec<usize> = self
+                .open_tasks()
+                .into_iter()
+                .filter(|&k| committed.is_none_or(|t| self.descends_from(self.tasks[k].owner, t)))
+                .collect();
+            let left = limit - out.len();
+            let tasks = self.tasks_that_may_support(a, &candidates, left, &mut HashMap::new());
+            for task in tasks {
+                out.push(Resolver::CommitToTask { task, supported: a });
+            }
+        }
+        if committed.is_some() || out.len() >= limit {
+            return out;
+        }
+        let alpha = &self.assertions[a].assertion;
         for &(template, change) in &self.prep.producers[symbol.index()] {
-            if !self.may_get_motivated(template) {
+            // Goals that commit to tasks get a motivated action's change
+            // only from a task's refinement (FAPE's downward-only insertion).
+            let motivated = self
+                .prep
+                .model
+                .action(self.prep.action_of(template))
+                .motivated;
+            if (self.goals_commit && motivated) || !self.may_get_motivated(template) {
                 continue;
             }
             let ch = self.prep.chronicle(template);
@@ -695,6 +738,58 @@ impl PartialPlan<'_> {
                     change,
                     supported: a,
                 });
+            }
+        }
+        out
+    }
+
+    /// The unrefined tasks, in index order.
+    fn open_tasks(&self) -> Vec<usize> {
+        (0..self.tasks.len())
+            .filter(|&k| self.tasks[k].refined_by.is_none())
+            .collect()
+    }
+
+    /// Those of the unrefined tasks `candidates` some refinement of which
+    /// may change the state variable of goal `a` early enough to support it
+    /// (by its ground state variable when goals wait by arguments), at most
+    /// `limit`: the tasks it waits for, or may be committed to. `sets` keeps
+    /// each task's ground change set ([`PartialPlan::task_change_set`]) once
+    /// built, for the goals of one listing.
+    fn tasks_that_may_support(
+        &mut self,
+        a: usize,
+        candidates: &[usize],
+        limit: usize,
+        sets: &mut TaskChangeSets,
+    ) -> Vec<usize> {
+        let (sv, needed_at) = (self.symbol(a).index(), self.assertions[a].assertion.start);
+        let key = if self.goals_wait_by_arguments {
+            self.changed_key(a)
+        } else {
+            None
+        };
+        let mut out = Vec::new();
+        for &k in candidates {
+            if out.len() == limit {
+                break;
+            }
+            let t = &self.tasks[k];
+            let (start, symbol) = (t.task.start, t.task.task.index());
+            let may_change = match key {
+                Some(Some(bit)) => sets
+                    .entry(k)
+                    .or_insert_with(|| self.task_change_set(k))
+                    .as_ref()
+                    .is_none_or(|set| set[bit / 64] & (1 << (bit % 64)) != 0),
+                Some(None) => false,
+                None => true,
+            };
+            if may_change
+                && self.prep.task_change_delays[symbol][sv]
+                    .is_some_and(|delay| self.may_follow_by(start, needed_at, delay))
+            {
+                out.push(k);
             }
         }
         out
@@ -758,6 +853,7 @@ impl PartialPlan<'_> {
                 constraints.iter().try_for_each(|c| self.add_constraint(c))
             }
             Resolver::Motivate { instance, task } => self.motivate(*instance, *task),
+            Resolver::CommitToTask { task, supported } => self.commit(*supported, *task),
             Resolver::InsertParent {
                 template,
                 subtask,
@@ -780,6 +876,89 @@ impl PartialPlan<'_> {
 pub(crate) mod tests {
     use super::*;
     use crate::Controllability;
+
+    /// The model of an ANML text, which must lower without errors.
+    pub(crate) fn model(text: &str) -> chronicle::Model {
+        let mut sources = anml_parser::Sources::new();
+        let id = sources.add("test.anml", text);
+        let lowered = chronicle::parse_and_lower(&sources, &[id]);
+        assert!(
+            lowered.diagnostics.iter().all(|d| !d.is_error()),
+            "{:?}",
+            lowered.diagnostics
+        );
+        lowered.model.expect("a model")
+    }
+
+    /// `go` and `trip` are motivated: only refining φ0's `trip(b)` brings a
+    /// change of `at` to `b`.
+    const TRIP: &str = "
+        type Loc;
+        instance Loc a, b;
+        fluent Loc at;
+        action go(Loc x, Loc y) { motivated; duration := 5; [all] at == x :-> y; };
+        action trip(Loc y) {
+          motivated;
+          :decomposition { constant Loc x; [all] go(x, y); };
+        };
+        [start] at := a;
+        [0, 10] trip(b);
+        [20] at == b;
+    ";
+
+    /// With goals that commit, the goal `at == b` is not linked to a new
+    /// action (`go` is motivated) but committed to the task that may bring
+    /// its change; it is not listed again until the task is refined, and
+    /// then only what descends from that task may support it.
+    #[test]
+    fn a_goal_committed_to_a_task_waits_for_it_and_then_commits_below_it() {
+        let m = model(TRIP);
+        let mut plan = PartialPlan::new(&m, Controllability::Dynamic)
+            .expect("supported")
+            .expect("consistent");
+        plan.set_goals_wait(false);
+        plan.set_goals_commit(true);
+        let goal = (0..plan.assertions().len())
+            .find(|&a| plan.assertions()[a].needs_support)
+            .expect("the goal");
+        assert_eq!(
+            plan.flaws(),
+            vec![Flaw::UnsupportedAssertion(goal), Flaw::UnrefinedTask(0)]
+        );
+        let commit = Resolver::CommitToTask {
+            task: 0,
+            supported: goal,
+        };
+        assert_eq!(
+            plan.resolvers(&Flaw::UnsupportedAssertion(goal)),
+            vec![commit.clone()]
+        );
+        assert!(plan.apply(&commit));
+        assert_eq!(plan.flaws(), vec![Flaw::UnrefinedTask(0)]);
+        // Refined, `trip` brings its subtask `go` (task 1): the goal may only
+        // be committed further down (no link to φ0's `at`, no insertion).
+        let refine = plan.resolvers(&Flaw::UnrefinedTask(0));
+        assert_eq!(refine.len(), 1);
+        assert!(plan.apply(&refine[0]));
+        let down = Resolver::CommitToTask {
+            task: 1,
+            supported: goal,
+        };
+        assert_eq!(
+            plan.resolvers(&Flaw::UnsupportedAssertion(goal)),
+            vec![down.clone()]
+        );
+        assert!(plan.apply(&down));
+        assert!(!plan.flaws().contains(&Flaw::UnsupportedAssertion(goal)));
+        // Undone, the goal is open again with its commitment as resolver.
+        for _ in 0..3 {
+            assert!(plan.undo());
+        }
+        assert_eq!(
+            plan.resolvers(&Flaw::UnsupportedAssertion(goal)),
+            vec![commit]
+        );
+    }
 
     /// A problem of the FAPE corpus: its domain file, then its problem file.
     pub(crate) fn corpus_model(folder: &str, domain: &str, problem: &str) -> chronicle::Model {

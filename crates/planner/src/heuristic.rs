@@ -83,8 +83,18 @@ type Fluent = (usize, Vec<u32>, u32);
 
 /// A ground action: its condition fluents, its effect fluents each with the
 /// conditions it needs (positions in the first list), its template, the
-/// values of its parameters.
-type GroundAction = (Vec<usize>, Vec<(usize, Vec<usize>)>, usize, Vec<u32>);
+/// values of its parameters, and the subtasks its body names, ground
+/// (`None` if an argument is outside the universe).
+type GroundAction = (
+    Vec<usize>,
+    Vec<(usize, Vec<usize>)>,
+    usize,
+    Vec<u32>,
+    Option<Vec<GroundTask>>,
+);
+
+/// A ground task: its symbol and its arguments' values.
+type GroundTask = (usize, Vec<u32>);
 
 /// The minimal network of a template's constant temporal constraints (its
 /// own, its duration's and its assertions' intervals; variable delays are
@@ -207,8 +217,17 @@ type GroundStateVariable = (usize, Vec<u32>);
 
 /// A reachable ground primitive action, for [`task_costs`]: its
 /// conditions' summed h_add cost, its task, its parameters (the task's
-/// arguments) and the ground state variables it changes.
-type GroundPrimitive = (u64, usize, Vec<u32>, Vec<GroundStateVariable>);
+/// arguments), the ground state variables it changes, and the ground
+/// subtasks of its body (an action without methods may still name
+/// subtasks, as `turn_and_open` names `turn_doorknob` and `open_door`;
+/// `None` if one is outside the universe).
+type GroundPrimitive = (
+    u64,
+    usize,
+    Vec<u32>,
+    Vec<GroundStateVariable>,
+    Option<Vec<GroundTask>>,
+);
 
 /// Per task, the cost of each ground task by its arguments
 /// ([`task_costs`]), and what the ground tasks may change.
@@ -230,10 +249,11 @@ type GroundRefinement = (usize, u64, Vec<usize>);
 /// brings in. `condition_cost` is a condition fluent's h_add cost
 /// (`u64::MAX`: unreachable); `primitive` lists the reachable ground
 /// primitive actions as (their conditions' summed cost, their task, their
-/// parameters, which are the task's arguments, and the ground state
-/// variables they change). With the costs come the ground state variables
-/// each ground task may change ([`TaskChanges`]). `None` when grounding the
-/// methods exceeds `budget` or meets a value outside the universe.
+/// parameters, which are the task's arguments, the ground state variables
+/// they change, and the ground subtasks their bodies name, refined with
+/// them). With the costs come the ground state variables each ground task
+/// may change ([`TaskChanges`]). `None` when grounding the methods exceeds
+/// `budget` or meets a value outside the universe.
 fn task_costs(
     model: &Model,
     values: &Values,
@@ -255,9 +275,14 @@ fn task_costs(
         *index.entry((task, args)).or_insert(n)
     };
     let mut refinements: Vec<GroundRefinement> = Vec::new();
-    for (fixed, task, args, changed) in primitive {
+    for (fixed, task, args, changed, subtasks) in primitive {
         let t = ground(*task, args.clone(), &mut index);
-        refinements.push((t, *fixed, Vec::new()));
+        let subs = subtasks
+            .as_ref()?
+            .iter()
+            .map(|(s, sargs)| ground(*s, sargs.clone(), &mut index))
+            .collect();
+        refinements.push((t, *fixed, subs));
         own.push(changed.iter().map(|k| key(k.clone(), &mut keys)).collect());
     }
     for (m, method) in model.methods().iter().enumerate() {
@@ -666,7 +691,15 @@ impl Reachability {
                     .iter()
                     .map(|p| vals[p.index()])
                     .collect();
-                actions.push((pre, eff, i, params));
+                let subtasks = ch
+                    .tasks
+                    .iter()
+                    .map(|sub| {
+                        let sargs: Option<Vec<u32>> = sub.args.iter().map(|&t| term(t)).collect();
+                        Some((sub.task.index(), sargs?))
+                    })
+                    .collect();
+                actions.push((pre, eff, i, params, subtasks));
             }
         }
         // h_add by a fixpoint over the ground actions. An effect is
@@ -674,7 +707,7 @@ impl Reachability {
         // (`u64::MAX` stands for unreachable only).
         loop {
             let mut changed = false;
-            for (pre, eff, _, _) in &actions {
+            for (pre, eff, ..) in &actions {
                 for (e, needed) in eff {
                     let c = capped_sum(1, needed.iter().map(|&p| cost[pre[p]]));
                     changed |= lower(&mut cost[*e], c);
@@ -700,7 +733,7 @@ impl Reachability {
                     .map(|_| Vec::new())
             })
             .collect();
-        for (pre, _, i, params) in &actions {
+        for (pre, _, i, params, _) in &actions {
             if pre.iter().all(|&p| cost[p] != u64::MAX)
                 && let Some(rows) = &mut groundings[*i]
             {
@@ -721,7 +754,7 @@ impl Reachability {
         let by_index: HashMap<usize, &Fluent> = index.iter().map(|(f, &k)| (k, f)).collect();
         let primitive: Vec<_> = actions
             .iter()
-            .filter_map(|(pre, eff, i, params)| {
+            .filter_map(|(pre, eff, i, params, subtasks)| {
                 let fixed = capped_sum(0, pre.iter().map(|&p| cost[p]))?;
                 let changed = eff
                     .iter()
@@ -735,6 +768,7 @@ impl Reachability {
                     model.actions()[*i].task.index(),
                     params.clone(),
                     changed,
+                    subtasks.clone(),
                 ))
             })
             .collect();
@@ -923,17 +957,7 @@ impl PartialPlan<'_> {
 mod tests {
     use super::*;
 
-    fn model(text: &str) -> Model {
-        let mut sources = anml_parser::Sources::new();
-        let id = sources.add("test.anml", text);
-        let lowered = chronicle::parse_and_lower(&sources, &[id]);
-        assert!(
-            lowered.diagnostics.iter().all(|d| !d.is_error()),
-            "{:?}",
-            lowered.diagnostics
-        );
-        lowered.model.expect("a model")
-    }
+    use crate::flaws::tests::model;
 
     /// A duration given by a table of its action's parameters is read from
     /// the table: 3 + 9 + 9 values tried, not one per integer of its range
@@ -1012,7 +1036,8 @@ mod tests {
     ";
 
     /// Two robots; `move(r, y)` brings `r` to `y` by a `go` or is already
-    /// there, `stay(r)` changes nothing.
+    /// there, `stay(r)` changes nothing, `hop(r)` has no method but names a
+    /// `go` from `a` to `b` in its body.
     const ROBOTS: &str = "
         type Loc;
         type Bot with { fluent Loc at; };
@@ -1024,6 +1049,7 @@ mod tests {
           :decomposition { constant Loc x; x != y; [all] go(r, x, y); };
         };
         action stay(Bot r) { :decomposition { [all] r.at == a; }; };
+        action hop(Bot r) { [all] go(r, a, b); };
         [start] r1.at := a;
         [start] r2.at := a;
     ";
@@ -1049,6 +1075,11 @@ mod tests {
         assert!(listed(move_r1, "r2.at", true));
         let stay = "[0, 100] stay(r1);";
         assert!(listed(stay, "r1.at", true));
+        // What the subtasks of an action's body change, the action's task
+        // may change.
+        let hop = "[0, 100] hop(r1);";
+        assert!(!listed(hop, "r1.at", true));
+        assert!(listed(hop, "r2.at", true));
     }
 
     /// Ground task costs are the least fixpoint: `go(x, y)` costs one plus

@@ -107,6 +107,11 @@
 //!   action with a subtask of its task), takes. When φ0 has tasks these
 //!   insertions are ranked last (a penalty) and not counted in flaw
 //!   selection: such problems mean motivated actions to come from tasks.
+//!   [`Strategy::FrontToBack`] (FAPE's search of an entirely hierarchical
+//!   problem) inserts none: a goal is linked, or committed to an open task
+//!   whose ground refinements may change its state variable in time (FAPE's
+//!   support by a future task), and then takes its supporter from that
+//!   task's refinement.
 //! - **Controllability**: contingent links are requirements of the STN during
 //!   search; pseudo-controllability is checked after every resolver (no
 //!   contingent duration squeezed); in dynamic mode every candidate solution

@@ -181,6 +181,9 @@ fn select(
     hierarchical: bool,
     order: FlawOrder,
 ) -> (Flaw, Vec<Resolver>) {
+    if !order.exact_counts {
+        return select_by_rank(plan, flaws, hierarchical, order);
+    }
     let mut best: Option<(SelectionKey, Flaw, Vec<Resolver>, Option<Probed>)> = None;
     let deferred = |plan: &PartialPlan<'_>, f: &Flaw| deferred_threat(plan, order, f);
     // Deferred threats are listed last. While other flaws are left, one is
@@ -195,6 +198,7 @@ fn select(
         {
             continue;
         }
+        let rank = flaw_class(plan, order, f);
         let rs = plan.resolvers(f);
         // Penalised resolvers do not count (see `MOTIVATED_INSERTION_PENALTY`).
         let counted = |plan: &PartialPlan<'_>, r: &Resolver| penalty(plan, hierarchical, r) == 0;
@@ -204,10 +208,9 @@ fn select(
         // viable resolvers settle it; with the same class and start, as
         // many as the best one has.
         let (n, probed) = if order.exact_counts && rs.len() > 1 {
-            let (class, start) = flaw_class(plan, order, f);
             let limit = match &best {
-                Some(((bc, bs, _), ..)) if (class, start) > (*bc, *bs) => 2,
-                Some(((bc, bs, bn), ..)) if (class, start) == (*bc, *bs) => (*bn).max(2),
+                Some(((bc, bs, bt, _), ..)) if rank > (*bc, *bs, *bt) => 2,
+                Some(((bc, bs, bt, bn), ..)) if rank == (*bc, *bs, *bt) => (*bn).max(2),
                 _ => usize::MAX,
             };
             let mut probed: Probed = vec![None; rs.len()];
@@ -227,10 +230,9 @@ fn select(
             (rs.iter().filter(|r| counted(plan, r)).count(), None)
         };
         let key = if n <= 1 {
-            (0, 0, n)
+            (0, 0, 0, n)
         } else {
-            let (class, start) = flaw_class(plan, order, f);
-            (class, start, n)
+            (rank.0, rank.1, rank.2, n)
         };
         if best.as_ref().is_none_or(|(k, ..)| key < *k) {
             best = Some((key, f.clone(), rs, probed));
@@ -254,6 +256,61 @@ fn select(
     (f, rs)
 }
 
+/// [`select`] when resolvers are not counted exactly, choosing as it does
+/// (the first forced flaw in the listing's order, else among the flaws of
+/// the least class and start the first of the fewest resolvers) but
+/// counting in full only the resolvers of the flaws of the least class and
+/// start: of any other, two tell whether it is forced (none cut off is
+/// penalised, see [`PartialPlan::resolvers_up_to`]; a threat's are
+/// counted by [`PartialPlan::forced_threat`]).
+fn select_by_rank(
+    plan: &mut PartialPlan<'_>,
+    flaws: &[Flaw],
+    hierarchical: bool,
+    order: FlawOrder,
+) -> (Flaw, Vec<Resolver>) {
+    let counted = |plan: &PartialPlan<'_>, rs: &[Resolver]| {
+        rs.iter()
+            .filter(|r| penalty(plan, hierarchical, r) == 0)
+            .count()
+    };
+    // Deferred threats are listed last and rank last: unless they are all
+    // that is left, the least rank is among the flaws before them.
+    let others = flaws
+        .iter()
+        .position(|f| deferred_threat(plan, order, f).is_some())
+        .unwrap_or(flaws.len());
+    let ranked = if others == 0 { flaws } else { &flaws[..others] };
+    let least = ranked.iter().map(|f| flaw_class(plan, order, f)).min();
+    let mut best: Option<(usize, &Flaw, Vec<Resolver>)> = None;
+    for (k, f) in flaws.iter().enumerate() {
+        if others > 0
+            && k >= others
+            && let Some((i, j)) = deferred_threat(plan, order, f)
+            && !plan.forced_threat(i, j)
+        {
+            continue;
+        }
+        let rank = flaw_class(plan, order, f);
+        let rs = match f {
+            _ if Some(rank) == least => plan.resolvers(f),
+            // Cheap binding-only separations are counted first.
+            Flaw::ConflictingAssertions(i, j) if !plan.forced_threat(*i, *j) => continue,
+            Flaw::ConflictingAssertions(..) => plan.resolvers(f),
+            _ => plan.resolvers_up_to(f, 2),
+        };
+        let n = counted(plan, &rs);
+        if n <= 1 {
+            return (f.clone(), rs);
+        }
+        if Some(rank) == least && best.as_ref().is_none_or(|&(m, ..)| n < m) {
+            best = Some((n, f, rs));
+        }
+    }
+    let (_, f, rs) = best.expect("select is called with at least one flaw");
+    (f.clone(), rs)
+}
+
 /// The pair of a threat that [`select`] defers in `order`: one between
 /// assertions on the same state variable only for some values of their
 /// arguments.
@@ -267,8 +324,18 @@ fn deferred_threat(plan: &PartialPlan<'_>, order: FlawOrder, f: &Flaw) -> Option
 }
 
 /// The class and start of [`SelectionKey`] for a flaw that is not forced.
-fn flaw_class(plan: &PartialPlan<'_>, order: FlawOrder, f: &Flaw) -> (u8, i64) {
-    match f {
+fn flaw_class(plan: &PartialPlan<'_>, order: FlawOrder, f: &Flaw) -> (u8, i64, u8) {
+    if order.earliest_first {
+        return match f {
+            Flaw::ConflictingAssertions(i, j) => {
+                (4, plan.earliest_need(*i).max(plan.earliest_need(*j)), 0)
+            }
+            Flaw::UnrefinedTask(t) => (4, plan.earliest_start(*t), 1),
+            Flaw::UnsupportedAssertion(a) => (4, plan.earliest_need(*a), 2),
+            _ => (5, 0, 0),
+        };
+    }
+    let (class, start) = match f {
         _ if deferred_threat(plan, order, f).is_some() => (6, 0),
         Flaw::UnsupportedAssertion(a) if order.goals_by_abstraction => {
             (1, i64::from(plan.abstraction_level(*a)))
@@ -278,7 +345,8 @@ fn flaw_class(plan: &PartialPlan<'_>, order: FlawOrder, f: &Flaw) -> (u8, i64) {
         Flaw::UnsupportedAssertion(a) if order.goals_by_time => (4, plan.earliest_need(*a)),
         Flaw::UnrefinedTask(t) => (4, plan.earliest_start(*t)),
         _ => (5, 0),
-    }
+    };
+    (class, start, 0)
 }
 
 /// Per candidate resolver of a flaw, whether [`PartialPlan::viable`] found
@@ -287,10 +355,12 @@ type Probed = Vec<Option<bool>>;
 
 /// How [`select`] ranks a flaw, least first: its class (forced, goal when
 /// goals rank by abstraction, threat, goal when goals come first, task (and
-/// goal when goals rank by time), other, deferred threat), the abstraction
-/// level of a goal's state variable or the earliest start of a task (or
-/// time a goal is needed), the number of resolvers.
-type SelectionKey = (u8, i64, usize);
+/// goal when goals rank by time, and every flaw when the earliest comes
+/// first), other, deferred threat), the abstraction level of a goal's state
+/// variable or the earliest start of a task (or time a goal is needed, or a
+/// threat's later assertion starts), which kind goes first at the same time
+/// (threat, task, goal; earliest first only), the number of resolvers.
+type SelectionKey = (u8, i64, u8, usize);
 
 /// How [`select`] departs from its default order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -331,6 +401,18 @@ struct FlawOrder {
     /// in the goals of the levels below, so the plan is built top down
     /// (see `members` for what it solves).
     goals_by_abstraction: bool,
+    /// Open goals do not wait: each may also be committed to an open task
+    /// that may change its state variable in time
+    /// ([`PartialPlan::set_goals_commit`]), and no `motivated` action is
+    /// inserted to support one (FAPE's downward-only action insertion).
+    goals_commit: bool,
+    /// Every flaw ranks by the earliest time it is about (a task's start,
+    /// the time a goal is needed, the later start of a threat's two
+    /// assertions), threats before tasks before goals at the same time, as
+    /// FAPE's flaw order for entirely hierarchical problems (`earliest`,
+    /// `threats`, `hier-fifo`, `ogf`) does: the plan is refined front to
+    /// back.
+    earliest_first: bool,
 }
 
 impl FlawOrder {
@@ -342,6 +424,8 @@ impl FlawOrder {
         exact_counts: false,
         goals_wait_by_arguments: false,
         goals_by_abstraction: false,
+        goals_commit: false,
+        earliest_first: false,
     };
 }
 
@@ -420,7 +504,8 @@ impl<'m> Search<'m> {
             return Ok(None);
         };
         plan.set_ranking(ranking);
-        plan.set_goals_wait(order.goals_wait);
+        plan.set_goals_wait(order.goals_wait && !order.goals_commit);
+        plan.set_goals_commit(order.goals_commit);
         plan.set_goals_wait_by_arguments(order.goals_wait_by_arguments);
         Ok(Some(Search {
             plan,
@@ -431,7 +516,9 @@ impl<'m> Search<'m> {
                 penalty: 0,
             }],
             open: match strategy {
-                Strategy::DepthFirst => Open::Depth(vec![0], bounded.then(DiveBound::default)),
+                Strategy::DepthFirst | Strategy::FrontToBack => {
+                    Open::Depth(vec![0], bounded.then(DiveBound::default))
+                }
                 Strategy::BestFirst | Strategy::Portfolio => {
                     Open::Best(BinaryHeap::from([Reverse((0, Reverse(0), 0))]))
                 }
@@ -596,6 +683,27 @@ impl Member {
         )
     }
 
+    /// FAPE's search of an entirely hierarchical problem
+    /// ([`Strategy::FrontToBack`]): a dive that ranks children by open flaws,
+    /// refines every flaw earliest first ([`FlawOrder::earliest_first`]),
+    /// defers no threat, and commits open goals to the tasks whose ground
+    /// refinements may support them ([`FlawOrder::goals_commit`], by
+    /// arguments).
+    fn front_to_back() -> Member {
+        Member::new(
+            Strategy::DepthFirst,
+            Ranking::OpenFlaws,
+            FlawOrder {
+                goals_commit: true,
+                earliest_first: true,
+                defer_threats: false,
+                goals_wait: false,
+                goals_wait_by_arguments: true,
+                ..FlawOrder::DEFAULT
+            },
+        )
+    }
+
     /// The same search with open goals ranked by abstraction
     /// ([`FlawOrder::goals_by_abstraction`]).
     fn by_abstraction(self) -> Member {
@@ -643,6 +751,30 @@ impl Member {
 ///   675 277 and 34 202: they are within seconds of the limit either way
 ///   (41 and 32 s in a first 60 s run of the 141 with the seventh search by
 ///   abstraction instead, on a faster day).
+/// - with a task network whose actions are all `motivated` (an entirely
+///   hierarchical problem, as FAPE calls it), the h_add dive of the usual
+///   order (the third search) gives way to FAPE's search of such problems
+///   ([`Member::front_to_back`], [`Strategy::FrontToBack`]), on the same
+///   quarter turns; in the 141, no such problem was solved by that dive in
+///   session 18's run at 60 s. Alone (release), the new search solves
+///   hiking p03, p05 and p06 in 3.5 to 5.3 s (FAPE fails to load them, no
+///   search of ours solved them in 60 s), docks-full-hier p0, p0b, p1 in
+///   0.7 to 0.9 s (5 to 11 s in the portfolio before), turnandopen-hier p00
+///   and p01 in 2 630 and 3 743 nodes (11 to 17 s and 17 to 26 s; FAPE 6.5
+///   and 7.6 s), which no other search solves in 60 s; it does not solve
+///   blocks full-hier p04-*, docks-hier hier.2*, tms-hier p03 and beyond in
+///   20 s. Each of its parts is needed on turnandopen-hier p00 (alone, 30 s
+///   each): without commitments (insertions instead), without the earliest
+///   first order, without goals matched to tasks by arguments, or with
+///   motivated insertions, it is not solved. At 60 s on the 41 entirely
+///   hierarchical problems of the 141: 29 solved against 26 (hiking p03,
+///   p05, p06 gained in 33, 52 and 41 s), none lost. Given more of the
+///   work it solves turnandopen-hier in the portfolio but costs others
+///   more than it gains: on turns of three [`SLICE`]s as a ninth search, 28
+///   (hier.2c lost: the new search's deep nodes take about twice the time
+///   per unit of work of the others', 16.4 of 30 s on hier.2c with 34 % of
+///   the work); of eight, 29 (turnandopen-hier p00 and p01 in 32 and 52 s,
+///   but hier.2b, hier.2c and tms-hier p06 lost).
 /// - with a task network, the open-flaws dive gives way to an h_add best-first
 ///   search that selects goals first. Measured on the corpus at 20 s with goals
 ///   first in every search: hiking_ipc8-hier p1-2-8 solved (1.2 s) and p1-2-7
@@ -776,7 +908,7 @@ impl Member {
 ///   applied every candidate of every flaw it looked at, before the early stop
 ///   of [`FlawOrder::exact_counts`] (6 508 nodes in 59 s
 ///   on airport p03, measured in a build with debugging hooks).
-fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
+fn members(config: &PlannerConfig, hierarchical: bool, entirely: bool) -> Vec<Member> {
     let best_first = |ranking| Member::new(Strategy::BestFirst, ranking, FlawOrder::DEFAULT);
     let dive = |order| Member::new(Strategy::DepthFirst, Ranking::HAdd, order);
     if config.strategy == Strategy::Portfolio && config.ranking == Ranking::Portfolio {
@@ -800,7 +932,11 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
             vec![
                 best_first(Ranking::HAdd),
                 Member::new(Strategy::BestFirst, Ranking::OpenFlaws, goals_by_time),
-                dive(FlawOrder::DEFAULT),
+                if entirely {
+                    Member::front_to_back()
+                } else {
+                    dive(FlawOrder::DEFAULT)
+                },
                 Member::new(Strategy::BestFirst, Ranking::HAddTasks, goals_first),
                 Member {
                     bounded: true,
@@ -838,10 +974,13 @@ fn members(config: &PlannerConfig, hierarchical: bool) -> Vec<Member> {
             ]
         };
     }
+    if config.strategy == Strategy::FrontToBack {
+        return vec![Member::front_to_back()];
+    }
     let strategies: &[Strategy] = match config.strategy {
         Strategy::Portfolio => &[Strategy::BestFirst, Strategy::DepthFirst],
         Strategy::BestFirst => &[Strategy::BestFirst],
-        Strategy::DepthFirst => &[Strategy::DepthFirst],
+        Strategy::DepthFirst | Strategy::FrontToBack => &[Strategy::DepthFirst],
     };
     let rankings: &[Ranking] = match config.ranking {
         Ranking::Portfolio => &[Ranking::HAdd, Ranking::OpenFlaws],
@@ -881,7 +1020,9 @@ pub fn plan(
     };
     let mut searches = Vec::new();
     let prep = Rc::new(Prepared::new(model)?);
-    for member in members(config, !model.problem().tasks.is_empty()) {
+    let hierarchical = !model.problem().tasks.is_empty();
+    let entirely = hierarchical && model.actions().iter().all(|a| a.motivated);
+    for member in members(config, hierarchical, entirely) {
         match Search::new(&prep, config, member)? {
             Some(search) => searches.push(search),
             None => {
@@ -945,6 +1086,7 @@ pub fn plan(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::flaws::tests::model;
 
     /// A bounded dive takes the nodes beyond its limit only once its stack
     /// is empty, raising the limit to the least of them (and by half at
@@ -991,14 +1133,6 @@ action tour(Room target) {
 [20, 30] visit(r2);
 [0, 10] tour(r1);
 ";
-
-    fn model(text: &str) -> Model {
-        let mut sources = anml_parser::Sources::new();
-        let id = sources.add("two-tasks.anml", text);
-        chronicle::parse_and_lower(&sources, &[id])
-            .model
-            .expect("a model")
-    }
 
     /// φ0 holds `loc = a`; the plan needs `b` over [10, 20] and `a` again
     /// at 30.
@@ -1343,8 +1477,18 @@ action unload() {
         solves_where_the_other_does_not(&m, by_arguments.by_abstraction(), by_arguments, 8_000);
     }
 
-    /// [`select`] with exact counts as first written: every candidate of
-    /// every flaw looked at is applied, penalised ones too.
+    /// Race move_obj2 (entirely hierarchical): the search that refines
+    /// front to back solves it alone in 2 006 nodes (0.2 s in release).
+    #[test]
+    fn the_front_to_back_search_solves_race_move_obj2() {
+        let m =
+            crate::flaws::tests::corpus_model("race", "race.dom.anml", "race.move_obj2.pb.anml");
+        let solved = nodes_alone(&m, Member::front_to_back(), 2_500);
+        assert!(solved.is_some(), "{solved:?}");
+    }
+
+    /// [`select`] as first written: every resolver of every flaw looked at
+    /// is listed and, with exact counts, applied (penalised ones too).
     fn select_probing_all(
         plan: &mut PartialPlan<'_>,
         flaws: &[Flaw],
@@ -1362,19 +1506,19 @@ action unload() {
                 continue;
             }
             let mut rs = plan.resolvers(f);
-            if rs.len() > 1 {
+            if order.exact_counts && rs.len() > 1 {
                 rs.retain(|r| plan.viable(r));
             }
             let n = rs
                 .iter()
                 .filter(|r| penalty(plan, hierarchical, r) == 0)
                 .count();
-            let (class, start) = if n <= 1 {
-                (0, 0)
+            let (class, start, tie) = if n <= 1 {
+                (0, 0, 0)
             } else {
                 flaw_class(plan, order, f)
             };
-            let key = (class, start, n);
+            let key = (class, start, tie, n);
             if best.as_ref().is_none_or(|(k, ..)| key < *k) {
                 best = Some((key, f.clone(), rs));
             }
@@ -1386,54 +1530,17 @@ action unload() {
         (f, rs)
     }
 
-    /// Exact counts stop probing a flaw's candidates once its count can no
-    /// longer win; along a walk down the search of a corpus problem, with
-    /// and without a task network, the flaw chosen and its children are the
-    /// same as when every candidate is probed.
-    #[test]
-    fn exact_counts_stop_early_and_choose_as_probing_every_candidate() {
-        // A random walk in race had over 300 flaws by step 60, at 0.2 s a
-        // step in a debug build.
-        for (folder, domain, problem, order, steps) in [
-            (
-                "docks",
-                "docks-flat.dom.anml",
-                "docks-flat.2.pb.anml",
-                FlawOrder::DEFAULT,
-                150,
-            ),
-            (
-                "docks-hier",
-                "hier.dom.anml",
-                "hier.2c.pb.anml",
-                FlawOrder::DEFAULT,
-                150,
-            ),
-            (
-                "race",
-                "race.dom.anml",
-                "race.move_obj1.pb.anml",
-                FlawOrder::DEFAULT,
-                25,
-            ),
-            (
-                "docks-hier",
-                "hier.dom.anml",
-                "hier.2c.pb.anml",
-                FlawOrder {
-                    goals_first: true,
-                    ..FlawOrder::DEFAULT
-                },
-                150,
-            ),
-        ] {
+    /// Along six random walks down the search of each corpus problem
+    /// (`steps` steps at most), `select` chooses the flaw and children that
+    /// [`select_probing_all`] does, in the problem's `order`.
+    fn select_as_probing_all_along_walks(cases: &[(&str, &str, &str, FlawOrder, usize)]) {
+        for &(folder, domain, problem, order, steps) in cases {
             let m = crate::flaws::tests::corpus_model(folder, domain, problem);
             let hierarchical = !m.problem().tasks.is_empty();
-            let order = FlawOrder {
-                exact_counts: true,
-                ..order
-            };
             let mut plan = phi0(&m);
+            plan.set_goals_wait(order.goals_wait && !order.goals_commit);
+            plan.set_goals_commit(order.goals_commit);
+            plan.set_goals_wait_by_arguments(order.goals_wait_by_arguments);
             let (mut choices, mut seed) = (0, 7_u64);
             for walk in 0..6 {
                 while plan.undo() {}
@@ -1460,6 +1567,121 @@ action unload() {
             }
             assert!(choices > 0, "{problem}: the walks met choices");
         }
+    }
+
+    /// Exact counts stop probing a flaw's candidates once its count can no
+    /// longer win; along a walk down the search of a corpus problem, with
+    /// and without a task network, the flaw chosen and its children are the
+    /// same as when every candidate is probed.
+    #[test]
+    fn exact_counts_stop_early_and_choose_as_probing_every_candidate() {
+        // A random walk in race had over 300 flaws by step 60, at 0.2 s a
+        // step in a debug build.
+        let exact = |order| FlawOrder {
+            exact_counts: true,
+            ..order
+        };
+        let goals_first = FlawOrder {
+            goals_first: true,
+            ..FlawOrder::DEFAULT
+        };
+        select_as_probing_all_along_walks(&[
+            (
+                "docks",
+                "docks-flat.dom.anml",
+                "docks-flat.2.pb.anml",
+                exact(FlawOrder::DEFAULT),
+                150,
+            ),
+            (
+                "docks-hier",
+                "hier.dom.anml",
+                "hier.2c.pb.anml",
+                exact(FlawOrder::DEFAULT),
+                150,
+            ),
+            (
+                "race",
+                "race.dom.anml",
+                "race.move_obj1.pb.anml",
+                exact(FlawOrder::DEFAULT),
+                25,
+            ),
+            (
+                "docks-hier",
+                "hier.dom.anml",
+                "hier.2c.pb.anml",
+                exact(goals_first),
+                150,
+            ),
+        ]);
+    }
+
+    /// Without exact counts, only the flaws of the least class and start
+    /// have their resolvers counted in full (the others only as far as
+    /// telling whether they are forced); the choice is the same as when
+    /// every flaw's are, in the usual order, with goals by time, and in the
+    /// order of the search that refines front to back (goals committed to
+    /// tasks, flaws earliest first).
+    #[test]
+    fn counting_only_the_least_ranked_flaws_in_full_chooses_as_counting_all() {
+        let by_time = FlawOrder {
+            goals_by_time: true,
+            ..FlawOrder::DEFAULT
+        };
+        let front_to_back = Member::front_to_back().order;
+        select_as_probing_all_along_walks(&[
+            (
+                "docks",
+                "docks-flat.dom.anml",
+                "docks-flat.2.pb.anml",
+                FlawOrder::DEFAULT,
+                150,
+            ),
+            (
+                "tms-hier",
+                "tmshier.dom.anml",
+                "tmshier.p05.pb.anml",
+                by_time,
+                150,
+            ),
+            (
+                "turnandopen_ipc8-hier",
+                "turnandopen_ipc8-hier.dom.anml",
+                "turnandopen_ipc8-hier.p00.pb.anml",
+                front_to_back,
+                40,
+            ),
+            (
+                "hiking",
+                "hikinghier.dom.anml",
+                "hikinghier.p03.pb.anml",
+                front_to_back,
+                40,
+            ),
+        ]);
+    }
+
+    /// Refining front to back, a goal needed at 15 ranks after the task that
+    /// may start at 0 and before the one that may start at 20; goals in the
+    /// usual order rank after every task.
+    #[test]
+    fn earliest_first_ranks_goals_and_tasks_by_the_time_they_are_about() {
+        let m = model(&format!("{TWO_TASKS} [15] loc == r1;"));
+        let mut plan = phi0(&m);
+        plan.set_goals_wait(false);
+        let goal = plan
+            .flaws()
+            .into_iter()
+            .find(|f| matches!(f, Flaw::UnsupportedAssertion(_)))
+            .expect("the goal, listed");
+        let (visit, tour) = (Flaw::UnrefinedTask(0), Flaw::UnrefinedTask(1));
+        let rank = |order, f: &Flaw| flaw_class(&plan, order, f);
+        let earliest = Member::front_to_back().order;
+        assert!(rank(earliest, &tour) < rank(earliest, &goal));
+        assert!(rank(earliest, &goal) < rank(earliest, &visit));
+        let usual = FlawOrder::DEFAULT;
+        assert!(rank(usual, &visit) < rank(usual, &goal));
     }
 
     #[test]

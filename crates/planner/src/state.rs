@@ -484,6 +484,9 @@ pub struct PlanAssertion {
     pub owner: Option<usize>,
     /// The causal link that supports it, once supported.
     pub link: Option<usize>,
+    /// The task whose refinements must bring its supporter, once committed
+    /// to one ([`Resolver::CommitToTask`](crate::Resolver::CommitToTask)).
+    pub committed_to: Option<usize>,
 }
 
 /// A task of the partial plan, refined or not.
@@ -581,6 +584,8 @@ enum Undo {
     Refined(usize),
     Motivated(usize),
     DelayExact(usize),
+    /// An assertion's commitment, and the one it had before.
+    Committed(usize, Option<usize>),
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -615,6 +620,10 @@ pub struct PartialPlan<'m> {
     /// may change its ground state variable (see
     /// [`PartialPlan::set_goals_wait_by_arguments`]).
     pub(crate) goals_wait_by_arguments: bool,
+    /// Whether an open goal may be committed to an open task that may
+    /// change its state variable in time (see
+    /// [`PartialPlan::set_goals_commit`]).
+    pub(crate) goals_commit: bool,
     /// Owns the plan's variables and timepoints (the elements live below).
     pub(crate) chronicle: Chronicle,
     pub(crate) bindings: Bindings,
@@ -688,6 +697,7 @@ impl<'m> PartialPlan<'m> {
             ranking: crate::Ranking::OpenFlaws,
             goals_wait: true,
             goals_wait_by_arguments: false,
+            goals_commit: false,
             chronicle: Chronicle::new(),
             bindings: Bindings::new(tables),
             stn_of: Vec::new(),
@@ -853,6 +863,17 @@ impl<'m> PartialPlan<'m> {
         self.goals_wait_by_arguments = by_arguments;
     }
 
+    /// Whether an open goal also has a resolver per open task that may
+    /// change its state variable in time: commit it to that task, whose
+    /// refinements must then bring its supporter
+    /// ([`Resolver::CommitToTask`](crate::Resolver::CommitToTask), FAPE's
+    /// support by a future task); no `motivated` action is then inserted to
+    /// support a goal. Meant for goals that do not wait
+    /// ([`PartialPlan::set_goals_wait`]).
+    pub fn set_goals_commit(&mut self, commit: bool) {
+        self.goals_commit = commit;
+    }
+
     /// Number of open decision levels (the node's depth).
     pub fn depth(&self) -> usize {
         self.levels.len()
@@ -933,6 +954,7 @@ impl<'m> PartialPlan<'m> {
                 Some(Undo::Refined(t)) => self.tasks[t].refined_by = None,
                 Some(Undo::Motivated(i)) => self.instances[i].refines = None,
                 Some(Undo::DelayExact(d)) => self.delay_exact[d] = false,
+                Some(Undo::Committed(a, before)) => self.assertions[a].committed_to = before,
                 None => {}
             }
         }
@@ -1114,6 +1136,7 @@ impl<'m> PartialPlan<'m> {
                 from_link: false,
                 owner,
                 link: None,
+                committed_to: None,
             };
             self.add_assertion(a, pa)?;
         }
@@ -1125,6 +1148,7 @@ impl<'m> PartialPlan<'m> {
                 from_link: false,
                 owner,
                 link: None,
+                committed_to: None,
             };
             self.add_assertion(a, pa)?;
         }
@@ -1272,6 +1296,46 @@ impl<'m> PartialPlan<'m> {
         Ok(())
     }
 
+    /// Commits open goal `supported` to task `task`: the goal waits until the
+    /// task is refined, then only assertions and open tasks of its
+    /// refinement may support it; the task starts early enough for one of
+    /// its refinements' changes (`delay`, from
+    /// [`Prepared::task_change_delays`]) to come before the goal.
+    pub(crate) fn commit(&mut self, supported: usize, task: usize) -> Result<(), Dead> {
+        let before = self.assertions[supported].committed_to;
+        self.assertions[supported].committed_to = Some(task);
+        self.trail.push(Undo::Committed(supported, before));
+        let needed = self.assertions[supported].assertion.start;
+        let sv = self.symbol(supported).index();
+        let start = self.tasks[task].task.start;
+        match self.prep.task_change_delays[self.tasks[task].task.task.index()][sv] {
+            None => Err(Dead),
+            Some(d) if d <= UNBOUNDED_DELAY => Ok(()),
+            Some(d) => self.add_constraint(&Constraint::Temporal(chronicle::TemporalConstraint {
+                from: start,
+                to: needed.timepoint,
+                min: Some(Delay::Const(d - needed.offset)),
+                max: None,
+            })),
+        }
+    }
+
+    /// Whether `instance` (`None`: φ0 or a causal link) descends from task
+    /// `task`: it refines it, or the instance owning the task it refines
+    /// does, recursively.
+    pub(crate) fn descends_from(&self, mut instance: Option<usize>, task: usize) -> bool {
+        while let Some(i) = instance {
+            let Some(t) = self.instances[i].refines else {
+                return false;
+            };
+            if t == task {
+                return true;
+            }
+            instance = self.tasks[t].owner;
+        }
+        false
+    }
+
     /// The instant from which `supporter` gives its end value: its end for a
     /// change, its start for an a-priori persistence.
     pub(crate) fn available_from(&self, supporter: usize) -> Time {
@@ -1313,6 +1377,7 @@ impl<'m> PartialPlan<'m> {
                 from_link: true,
                 owner: None,
                 link: None,
+                committed_to: None,
             };
             Some(self.add_assertion(p, pa)?)
         };

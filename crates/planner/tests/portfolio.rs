@@ -120,11 +120,11 @@ fn best_first_and_portfolio(
 #[test]
 fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
     // hiking_ipc8-hier p1-2-8: the portfolio, whose fourth search selects
-    // open goals before tasks, solves it in 80 088 nodes (52 922 before the
-    // sixth search, which counts resolvers exactly, took its turns; 8 639
-    // before the fifth, a bounded dive, did); no search in the usual flaw
-    // order (h_add or open-flaws best-first or dive) does within 60 000
-    // (measured in release).
+    // open goals before tasks, solves it in 23 594 nodes (80 088 in session
+    // 18, when the third search was the usual-order dive and not the
+    // front-to-back one of an entirely hierarchical problem); no search in
+    // the usual flaw order (h_add or open-flaws best-first or dive) does
+    // within 60 000 (measured in release).
     assert!(portfolio_solves(
         "hiking_ipc8-hier",
         "hiking_ipc8-hier.dom.anml",
@@ -137,7 +137,7 @@ fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
 fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() {
     // satellite_ipc8-hier p02: the portfolio, whose fifth search is a
     // bounded dive with goals first, not waiting for tasks, solves it in
-    // 18 797 nodes. With a best-first search in its place the portfolio did
+    // 17 025 nodes (18 797 in session 18). With a best-first search in its place the portfolio did
     // not in 20 s (144 572 nodes). Alone, in 10 s, neither that search as
     // an unbounded dive (117 847 nodes) nor an unbounded goals-first dive
     // whose goals wait (11 248 nodes, depth 1 590) solved it (measured in
@@ -154,8 +154,9 @@ fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() 
 fn the_portfolio_of_a_task_network_gives_its_exact_counts_search_full_turns() {
     // docks-hier hier.2: of the portfolio's searches only the one that
     // counts resolvers exactly solves it in 60 s, alone in 4 640 nodes. The
-    // portfolio solves it in 46 732 nodes with that search on full turns,
-    // in 138 242 on quarter turns (measured in release).
+    // portfolio solves it in 48 914 nodes with that search on full turns
+    // (46 732 in session 18), in 138 242 on quarter turns (measured in
+    // release).
     assert!(portfolio_solves(
         "docks-hier",
         "hier.dom.anml",
@@ -168,7 +169,7 @@ fn the_portfolio_of_a_task_network_gives_its_exact_counts_search_full_turns() {
 fn the_portfolio_of_a_task_network_ranks_goals_with_tasks_by_time_in_one_search() {
     // tms-hier p05: the portfolio, whose second search ranks open goals
     // with the unrefined tasks by the earliest time each is needed, solves
-    // it in 6 850 nodes (that search alone in 1 288); best-first in the
+    // it in 6 877 nodes (that search alone in 1 288); best-first in the
     // usual flaw order, h_add and open flaws interleaved, does not within
     // 12 000, nor either alone within 8 000 (measured in release).
     let (best_first, portfolio) = best_first_and_portfolio(
