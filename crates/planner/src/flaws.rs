@@ -713,12 +713,9 @@ impl PartialPlan<'_> {
         for &(template, change) in &self.prep.producers[symbol.index()] {
             // Goals that commit to tasks get a motivated action's change
             // only from a task's refinement (FAPE's downward-only insertion).
-            let motivated = self
-                .prep
-                .model
-                .action(self.prep.action_of(template))
-                .motivated;
-            if (self.goals_commit && motivated) || !self.may_get_motivated(template) {
+            if (self.goals_commit && self.is_motivated(template))
+                || !self.may_get_motivated(template)
+            {
                 continue;
             }
             let ch = self.prep.chronicle(template);
@@ -810,10 +807,17 @@ impl PartialPlan<'_> {
             })
     }
 
+    /// Whether `template` is (a method of) a `motivated` action.
+    fn is_motivated(&self, template: Template) -> bool {
+        self.prep
+            .model
+            .action(self.prep.action_of(template))
+            .motivated
+    }
+
     /// Whether `resolver` inserts a `motivated` action as a supporter.
     pub(crate) fn inserts_motivated(&self, resolver: &Resolver) -> bool {
-        matches!(resolver, Resolver::InsertAction { template, .. }
-            if self.prep.model.action(self.prep.action_of(*template)).motivated)
+        matches!(resolver, Resolver::InsertAction { template, .. } if self.is_motivated(*template))
     }
 
     /// Whether `resolver` inserts a supporter whose supporting change gives
@@ -896,7 +900,7 @@ pub(crate) mod tests {
         type Loc;
         instance Loc a, b;
         fluent Loc at;
-        action go(Loc x, Loc y) { motivated; duration := 5; [all] at == x :-> y; };
+        action go(Loc x, Loc y) { motivated; duration := 10; [all] at == x :-> y; };
         action trip(Loc y) {
           motivated;
           :decomposition { constant Loc x; [all] go(x, y); };
@@ -908,8 +912,9 @@ pub(crate) mod tests {
 
     /// With goals that commit, the goal `at == b` is not linked to a new
     /// action (`go` is motivated) but committed to the task that may bring
-    /// its change; it is not listed again until the task is refined, and
-    /// then only what descends from that task may support it.
+    /// its change; it is not listed again until the task is refined, then
+    /// only what descends from that task may support it: a commitment to
+    /// its subtask `go`, and once `go` is in, a link to `go`'s change.
     #[test]
     fn a_goal_committed_to_a_task_waits_for_it_and_then_commits_below_it() {
         let m = model(TRIP);
@@ -950,8 +955,19 @@ pub(crate) mod tests {
         );
         assert!(plan.apply(&down));
         assert!(!plan.flaws().contains(&Flaw::UnsupportedAssertion(goal)));
+        // Refined by `go`, whose change is the goal's only supporter.
+        let go = plan.resolvers(&Flaw::UnrefinedTask(1));
+        assert_eq!(go.len(), 1);
+        assert!(plan.apply(&go[0]));
+        assert!(plan.flaws().contains(&Flaw::UnsupportedAssertion(goal)));
+        let supports = plan.resolvers(&Flaw::UnsupportedAssertion(goal));
+        assert_eq!(supports.len(), 1, "{supports:?}");
+        let Resolver::Link { supporter, .. } = supports[0] else {
+            panic!("{supports:?}");
+        };
+        assert_eq!(plan.assertions()[supporter].owner, Some(1));
         // Undone, the goal is open again with its commitment as resolver.
-        for _ in 0..3 {
+        for _ in 0..4 {
             assert!(plan.undo());
         }
         assert_eq!(

@@ -280,18 +280,24 @@ fn select_by_rank(
         .iter()
         .position(|f| deferred_threat(plan, order, f).is_some())
         .unwrap_or(flaws.len());
-    let ranked = if others == 0 { flaws } else { &flaws[..others] };
-    let least = ranked.iter().map(|f| flaw_class(plan, order, f)).min();
+    let ranked = if others == 0 { flaws.len() } else { others };
+    let ranks: Vec<_> = flaws[..ranked]
+        .iter()
+        .map(|f| flaw_class(plan, order, f))
+        .collect();
+    let least = ranks.iter().min().copied();
     let mut best: Option<(usize, &Flaw, Vec<Resolver>)> = None;
     for (k, f) in flaws.iter().enumerate() {
-        if others > 0
-            && k >= others
+        if k >= ranked
             && let Some((i, j)) = deferred_threat(plan, order, f)
             && !plan.forced_threat(i, j)
         {
             continue;
         }
-        let rank = flaw_class(plan, order, f);
+        let rank = ranks
+            .get(k)
+            .copied()
+            .unwrap_or_else(|| flaw_class(plan, order, f));
         let rs = match f {
             _ if Some(rank) == least => plan.resolvers(f),
             // Cheap binding-only separations are counted first.
