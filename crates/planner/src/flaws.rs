@@ -109,6 +109,16 @@ pub enum Resolver {
     },
 }
 
+/// The search effort (entries popped) that telling a threat forced may
+/// spend on each temporal atom of its separations before counting the atom
+/// possible. Flaw selection asks it of every threat at every node, and the
+/// exact answer was most of the time per node of a long plan
+/// (turnandopen_ipc8-hier p02, front-to-back: 57 %); a threat missed so is
+/// still chosen, by its rank, and its resolvers are exact. Front-to-back
+/// search alone on turnandopen_ipc8-hier p00, p02, p04: 2 585, 6 176 and 10
+/// 233 nodes against 2 630, 6 214 and a 60 s limit exactly.
+const FORCED_CHECK_POPS: u64 = 16;
+
 /// Per task index, its ground change set once built (see
 /// [`PartialPlan::task_change_set`]; `None`: the analysis does not say).
 type TaskChangeSets = HashMap<usize, Option<Vec<u64>>>;
@@ -220,30 +230,64 @@ impl PartialPlan<'_> {
             .all(|(x, y)| self.bindings.entails_eq(self.arg(*x), self.arg(*y)))
     }
 
-    /// The pairs of assertions that may conflict (no separation is entailed).
+    /// The pairs of assertions that may conflict (no separation is entailed),
+    /// by state variable symbol, then in index order.
+    ///
+    /// Only the pairs the closest level above found possibly conflicting,
+    /// and those of the assertions added since, are looked at (see
+    /// [`PartialPlan::open_pairs`]): not every pair of a symbol's assertions,
+    /// most of them long safe, which was the larger part of the time per node
+    /// of a long plan (turnandopen_ipc8-hier p01: a third).
     pub(crate) fn conflicts(&mut self) -> Vec<(usize, usize)> {
-        let mut by_symbol: Vec<Vec<usize>> =
-            vec![Vec::new(); self.prep.model.state_variables().len()];
-        for i in 0..self.assertions.len() {
-            by_symbol[self.symbol(i).index()].push(i);
-        }
-        let mut found = Vec::new();
-        for group in by_symbol {
-            for (k, &i) in group.iter().enumerate() {
-                for &j in &group[k + 1..] {
-                    if self.safe_pairs.contains(&(i, j)) {
-                        continue;
-                    }
-                    match self.unentailed_separations(i, j) {
-                        Some(separations) => {
-                            self.current_separations.insert((i, j), separations);
-                            found.push((i, j));
-                        }
-                        None => self.mark_safe(i, j),
-                    }
-                }
+        let level = self.open_pairs.len() - 1;
+        let (known, mut pairs): (usize, Vec<(usize, usize, usize)>) = match self.open_pairs
+            [..=level]
+            .iter()
+            .rev()
+            .find_map(Option::as_ref)
+        {
+            Some(open) => (
+                open.assertions,
+                open.pairs
+                    .iter()
+                    .map(|&(i, j)| (self.symbol(i).index(), i, j))
+                    .collect(),
+            ),
+            None => (0, Vec::new()),
+        };
+        let n = self.assertions.len();
+        if known < n {
+            let mut by_symbol: Vec<Vec<usize>> =
+                vec![Vec::new(); self.prep.model.state_variables().len()];
+            for i in 0..n {
+                by_symbol[self.symbol(i).index()].push(i);
+            }
+            for j in known..n {
+                let symbol = self.symbol(j).index();
+                pairs.extend(
+                    by_symbol[symbol]
+                        .iter()
+                        .take_while(|&&i| i < j)
+                        .map(|&i| (symbol, i, j)),
+                );
             }
         }
+        pairs.retain(|&(_, i, j)| !self.safe_pairs.contains(&(i, j)));
+        pairs.sort_unstable();
+        let mut found = Vec::new();
+        for (_, i, j) in pairs {
+            match self.unentailed_separations(i, j) {
+                Some(separations) => {
+                    self.current_separations.insert((i, j), separations);
+                    found.push((i, j));
+                }
+                None => self.mark_safe(i, j),
+            }
+        }
+        self.open_pairs[level] = Some(crate::state::OpenPairs {
+            assertions: n,
+            pairs: found.clone(),
+        });
         found
     }
 
@@ -269,7 +313,7 @@ impl PartialPlan<'_> {
                     let disjuncts = merged.as_deref().unwrap_or(&raw);
                     if !disjuncts
                         .iter()
-                        .any(|d| self.possible(d) && self.temporally_possible(d))
+                        .any(|d| self.possible(d) && self.temporally_possible(d, u64::MAX))
                     {
                         return true;
                     }
@@ -412,7 +456,7 @@ impl PartialPlan<'_> {
                 // it was run here for every threat `select` looks at.
                 disjuncts
                     .into_iter()
-                    .filter(|d| self.possible(d) && self.temporally_possible(d))
+                    .filter(|d| self.possible(d) && self.temporally_possible(d, u64::MAX))
                     .map(|constraints| Resolver::Separate { constraints })
                     .collect()
             }
@@ -507,7 +551,8 @@ impl PartialPlan<'_> {
         forced
     }
 
-    /// Whether at most one of `disjuncts` is possible.
+    /// Whether at most one of `disjuncts` is possible, as far as searches of
+    /// [`FORCED_CHECK_POPS`] entries tell.
     fn offers_at_most_one(&mut self, disjuncts: &[Vec<Constraint>]) -> bool {
         let temporal = |d: &Vec<Constraint>| d.iter().any(|c| matches!(c, Constraint::Temporal(_)));
         let mut offered = 0;
@@ -516,7 +561,7 @@ impl PartialPlan<'_> {
             .filter(|d| !temporal(d))
             .chain(disjuncts.iter().filter(|d| temporal(d)))
         {
-            if self.possible(d) && self.temporally_possible(d) {
+            if self.possible(d) && self.temporally_possible(d, FORCED_CHECK_POPS) {
                 offered += 1;
                 if offered == 2 {
                     return false;
@@ -528,8 +573,9 @@ impl PartialPlan<'_> {
 
     /// Whether each temporal atom of `d` is consistent with the STN: the
     /// earliest or the latest schedule satisfies it, or else the shortest
-    /// paths between its timepoints allow it.
-    fn temporally_possible(&mut self, d: &[Constraint]) -> bool {
+    /// paths between its timepoints allow it. An atom whose answer would take
+    /// a search popping more than `max_pops` entries counts as consistent.
+    fn temporally_possible(&mut self, d: &[Constraint], max_pops: u64) -> bool {
         d.iter().all(|c| {
             let Constraint::Temporal(t) = c else {
                 return true;
@@ -545,21 +591,12 @@ impl PartialPlan<'_> {
                 return false;
             }
             let (f, to) = (self.stn_of[t.from.index()], self.stn_of[t.to.index()]);
-            let fits = |x: Option<i64>, y: Option<i64>| match (x, y) {
-                (Some(x), Some(y)) => {
-                    lo.is_none_or(|l| y - x >= l) && hi.is_none_or(|h| y - x <= h)
-                }
-                _ => false,
-            };
-            if fits(self.stn.earliest(f), self.stn.earliest(to))
-                || fits(self.stn.latest(f), self.stn.latest(to))
-            {
-                return true;
-            }
             // `to − from ≤ hi` needs `hi + d(to, from) ≥ 0`; `to − from ≥ lo`
             // needs `d(from, to) ≥ lo`.
-            hi.is_none_or(|h| !self.stn.within(to, f, -h - 1))
-                && lo.is_none_or(|l| !self.stn.within(f, to, l - 1))
+            let entailed_below =
+                |p: &mut Self, x, y, bound| p.stn.try_within(x, y, bound, max_pops) == Some(true);
+            hi.is_none_or(|h| !entailed_below(self, to, f, -h - 1))
+                && lo.is_none_or(|l| !entailed_below(self, f, to, l - 1))
         })
     }
 
@@ -993,9 +1030,11 @@ pub(crate) mod tests {
             .expect("a corpus model")
     }
 
-    /// `forced_threat` answers as the count of `resolvers` would, at every
-    /// node of a depth-first search (first flaw, resolvers in order) of
-    /// three corpus problems, 300 nodes each.
+    /// `forced_threat` calls a threat forced only when `resolvers` offers
+    /// one separation at most, and misses few of those (its searches are
+    /// bounded by [`FORCED_CHECK_POPS`]), at every node of a depth-first
+    /// search (first flaw, resolvers in order) of three corpus problems, 300
+    /// nodes each.
     #[test]
     fn forced_threats_are_the_threats_with_one_resolver_at_most() {
         let models = [
@@ -1011,7 +1050,7 @@ pub(crate) mod tests {
                 "blocks_ipc2.p04-1.pb.anml",
             ),
         ];
-        let (mut threats, mut forced) = (0, 0);
+        let (mut threats, mut forced, mut missed) = (0, 0, 0);
         for (folder, domain, problem) in models {
             let model = corpus_model(folder, domain, problem);
             let mut plan = PartialPlan::new(&model, Controllability::Dynamic)
@@ -1027,9 +1066,11 @@ pub(crate) mod tests {
                     for f in &flaws {
                         if let Flaw::ConflictingAssertions(i, j) = *f {
                             let n = plan.resolvers(f).len();
-                            assert_eq!(plan.forced_threat(i, j), n <= 1, "{problem}: {f:?}");
+                            let told = plan.forced_threat(i, j);
+                            assert!(!told || n <= 1, "{problem}: {f:?}");
                             threats += 1;
                             forced += usize::from(n <= 1);
+                            missed += usize::from(n <= 1 && !told);
                         }
                     }
                     let Some(f) = flaws.first() else { break };
@@ -1051,8 +1092,8 @@ pub(crate) mod tests {
             }
         }
         assert!(
-            threats > 2000 && forced > 50,
-            "{threats} threats, {forced} forced"
+            threats > 2000 && forced > 50 && missed * 10 <= forced,
+            "{threats} threats, {forced} forced, {missed} of them missed"
         );
     }
 }

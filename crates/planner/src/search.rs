@@ -502,6 +502,7 @@ impl<'m> Search<'m> {
             bounded,
             weight,
             quarter_turns,
+            slices,
         }: Member,
     ) -> Result<Option<Search<'m>>, PlanError> {
         let model = prep.model;
@@ -533,10 +534,12 @@ impl<'m> Search<'m> {
             weight: u64::from(weight.unwrap_or(config.heuristic_weight)),
             expansions: 0,
             allowance: 0,
-            slice: if quarter_turns || (strategy == Strategy::DepthFirst && !bounded) {
-                DIVE_SLICE
-            } else {
-                SLICE
+            slice: match slices {
+                Some(n) => n * SLICE,
+                None if quarter_turns || (strategy == Strategy::DepthFirst && !bounded) => {
+                    DIVE_SLICE
+                }
+                None => SLICE,
             },
             hierarchical: !model.problem().tasks.is_empty(),
             order,
@@ -653,6 +656,10 @@ struct Member {
     /// Turns of [`DIVE_SLICE`] work, as an unbounded dive's, for a
     /// best-first search that solves few problems, but those in few nodes.
     quarter_turns: bool,
+    /// Turns of this many [`SLICE`]s of work instead, whatever the
+    /// strategy (the front-to-back search of an entirely hierarchical
+    /// problem's portfolio, see [`members`]).
+    slices: Option<u64>,
 }
 
 impl Member {
@@ -664,6 +671,7 @@ impl Member {
             bounded: false,
             weight: None,
             quarter_turns: false,
+            slices: None,
         }
     }
 
@@ -780,7 +788,15 @@ impl Member {
 ///   (hier.2c lost: the new search's deep nodes take about twice the time
 ///   per unit of work of the others', 16.4 of 30 s on hier.2c with 34 % of
 ///   the work); of eight, 29 (turnandopen-hier p00 and p01 in 32 and 52 s,
-///   but hier.2b, hier.2c and tms-hier p06 lost).
+///   but hier.2b, hier.2c and tms-hier p06 lost). Session 20 made its
+///   nodes three to five times cheaper (the STN's remembered queries,
+///   threats rechecked only among the pairs still open, bounded forced
+///   checks) and gave it turns of two [`SLICE`]s: on the 20 of those 41
+///   problems that any build solves slowly or not at all, at 60 s, 13
+///   solved against 10 on quarter turns (turnandopen-hier p00 and p01 in 25
+///   and 34 s, hiking p07 in 57 s), none lost; on one slice, 12 (p00 and
+///   p01 in 43 and 58 s); on four, 13 (p00 and p01 in 11 and 15 s, hiking
+///   p07 in 40 s, but hier.2c took 60.05 s and hier.2b 31 s).
 /// - with a task network, the open-flaws dive gives way to an h_add best-first
 ///   search that selects goals first. Measured on the corpus at 20 s with goals
 ///   first in every search: hiking_ipc8-hier p1-2-8 solved (1.2 s) and p1-2-7
@@ -939,7 +955,10 @@ fn members(config: &PlannerConfig, hierarchical: bool, entirely: bool) -> Vec<Me
                 best_first(Ranking::HAdd),
                 Member::new(Strategy::BestFirst, Ranking::OpenFlaws, goals_by_time),
                 if entirely {
-                    Member::front_to_back()
+                    Member {
+                        slices: Some(2),
+                        ..Member::front_to_back()
+                    }
                 } else {
                     dive(FlawOrder::DEFAULT)
                 },
@@ -1503,6 +1522,11 @@ action unload() {
     ) -> (Flaw, Vec<Resolver>) {
         let deferred = |plan: &PartialPlan<'_>, f: &Flaw| deferred_threat(plan, order, f);
         let only_deferred = flaws.first().is_some_and(|f| deferred(plan, f).is_some());
+        let least = flaws
+            .iter()
+            .take_while(|f| only_deferred || deferred(plan, f).is_none())
+            .map(|f| flaw_class(plan, order, f))
+            .min();
         let mut best: Option<(SelectionKey, Flaw, Vec<Resolver>)> = None;
         for f in flaws {
             if !only_deferred
@@ -1515,10 +1539,21 @@ action unload() {
             if order.exact_counts && rs.len() > 1 {
                 rs.retain(|r| plan.viable(r));
             }
-            let n = rs
+            let mut n = rs
                 .iter()
                 .filter(|r| penalty(plan, hierarchical, r) == 0)
                 .count();
+            // Without exact counts, whether a threat of another rank than
+            // the least is forced is what `forced_threat` tells (its
+            // searches are bounded): one it misses ranks as any other.
+            if let Flaw::ConflictingAssertions(i, j) = *f
+                && !order.exact_counts
+                && n <= 1
+                && Some(flaw_class(plan, order, f)) != least
+                && !plan.forced_threat(i, j)
+            {
+                n = 2;
+            }
             let (class, start, tie) = if n <= 1 {
                 (0, 0, 0)
             } else {

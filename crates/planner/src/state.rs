@@ -667,6 +667,22 @@ pub struct PartialPlan<'m> {
     /// every `push` and `undo`, so that flaw selection and the threat's
     /// resolvers reuse them instead of asking the STN again.
     pub(crate) current_separations: FxHashMap<(usize, usize), Separations>,
+    /// Per decision level (index: the number of levels open, 0 for φ0's
+    /// plan), the pairs [`conflicts`](Self::conflicts) found possibly
+    /// conflicting there, once it has looked: below it only these pairs and
+    /// those of assertions added since can conflict, since a safe pair stays
+    /// safe. Entries of undone levels are dropped.
+    pub(crate) open_pairs: Vec<Option<OpenPairs>>,
+}
+
+/// The pairs of assertions `(i, j)`, `i < j < assertions`, that may conflict
+/// in the state of one decision level (see [`PartialPlan::open_pairs`]).
+#[derive(Clone, Debug)]
+pub(crate) struct OpenPairs {
+    /// How many assertions the plan had.
+    pub(crate) assertions: usize,
+    /// The pairs, by state variable symbol, then in index order.
+    pub(crate) pairs: Vec<(usize, usize)>,
 }
 
 impl<'m> PartialPlan<'m> {
@@ -720,6 +736,7 @@ impl<'m> PartialPlan<'m> {
             separation_cache: Vec::new(),
             next_stamp: 0,
             current_separations: FxHashMap::default(),
+            open_pairs: vec![None],
             stn,
         };
         plan.chronicle.variables.clear();
@@ -937,6 +954,7 @@ impl<'m> PartialPlan<'m> {
         self.bindings.push();
         self.stn.push();
         self.current_separations.clear();
+        self.open_pairs.push(None);
     }
 
     /// Closes the innermost decision level, restoring the plan it was opened
@@ -972,6 +990,7 @@ impl<'m> PartialPlan<'m> {
         self.bindings.pop();
         self.stn.pop();
         self.current_separations.clear();
+        self.open_pairs.truncate(self.levels.len() + 1);
         true
     }
 

@@ -29,19 +29,21 @@ fn base(n: usize, rng: &mut SplitMix64) -> Stn {
     stn
 }
 
+/// Two timepoints of [`base`]'s `n` drawn at random, the earlier first.
+fn ordered_pair(rng: &mut SplitMix64, n: usize) -> (Timepoint, Timepoint) {
+    let a = 1 + (rng.next_u64() % n as u64) as usize;
+    let b = 1 + (rng.next_u64() % n as u64) as usize;
+    (Timepoint::new(a.min(b)), Timepoint::new(a.max(b)))
+}
+
 fn push_add_pop(c: &mut Criterion) {
     let mut rng = SplitMix64::new(3);
     let n = 300;
     let mut stn = base(n, &mut rng);
     let pairs: Vec<(Timepoint, Timepoint, i64)> = (0..1024)
         .map(|_| {
-            let a = 1 + (rng.next_u64() % n as u64) as usize;
-            let b = 1 + (rng.next_u64() % n as u64) as usize;
-            (
-                Timepoint::new(a.min(b)),
-                Timepoint::new(a.max(b)),
-                rng.range(0, 200),
-            )
+            let (x, y) = ordered_pair(&mut rng, n);
+            (x, y, rng.range(0, 200))
         })
         .collect();
     let mut i = 0;
@@ -57,5 +59,44 @@ fn push_add_pop(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, push_add_pop);
+/// The planner's threat checks: below each new level, the same entailment
+/// queries over and over (here 64 pairs), while each level adds one
+/// constraint. Most answers are remembered from the level above.
+fn queries_below_new_levels(c: &mut Criterion) {
+    let mut rng = SplitMix64::new(5);
+    let n = 300;
+    let mut stn = base(n, &mut rng);
+    let queries: Vec<(Timepoint, Timepoint, i64)> = (0..64)
+        .map(|_| {
+            let (x, y) = ordered_pair(&mut rng, n);
+            (y, x, -rng.range(0, 40))
+        })
+        .collect();
+    let additions: Vec<(Timepoint, Timepoint, i64)> = (0..1024)
+        .map(|_| {
+            let (x, y) = ordered_pair(&mut rng, n);
+            (x, y, rng.range(0, 200))
+        })
+        .collect();
+    let mut i = 0;
+    c.bench_function("stn/queries-below-new-levels/300", |b| {
+        b.iter(|| {
+            let (x, y, w) = additions[i % additions.len()];
+            i += 1;
+            stn.push();
+            let _ = stn.add_constraint(x, y, Interval::at_least(w));
+            let entailed = queries
+                .iter()
+                .filter(|&&(from, to, bound)| stn.within(from, to, bound))
+                .count();
+            black_box(entailed);
+            // Every eighth level stays open (up to 64), as a dive's do.
+            if i % 8 != 0 || stn.level() > 64 {
+                stn.pop();
+            }
+        })
+    });
+}
+
+criterion_group!(benches, push_add_pop, queries_below_new_levels);
 criterion_main!(benches);

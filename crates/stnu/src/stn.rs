@@ -2,6 +2,7 @@
 
 use crate::interval::{INF, Interval, add, weight_in_range};
 use crate::network::{Error, Timepoint};
+use rustc_hash::FxHashMap;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -45,7 +46,65 @@ struct Edge {
     target: u32,
     weight: i64,
     constraint: u32,
+    /// Unique over the network's life (never reused after a pop): with the
+    /// edge's position, it tells whether the edges up to it are still the
+    /// ones they were.
+    serial: u64,
 }
+
+/// The first `len` edges of the network, as they were when a fact was
+/// learned (the last of them had serial `serial`).
+#[derive(Clone, Copy, Debug)]
+struct EdgePrefix {
+    len: usize,
+    serial: u64,
+}
+
+/// What past [`Stn::within`] queries established about the distance of one
+/// ordered pair, each bound with the edges it was learned on.
+#[derive(Clone, Copy, Debug, Default)]
+struct DistanceFacts {
+    /// `distance ≤ bound`: holds while those edges remain (more edges only
+    /// shorten paths).
+    at_most: Option<(i64, EdgePrefix)>,
+    /// `distance > bound`: holds while those edges remain and no edge added
+    /// since opens a path that short (see [`Stn::still_above`]).
+    above: Option<(i64, EdgePrefix)>,
+}
+
+/// The largest `s(to) − s(from)` over the schedules `(potential, −to_origin,
+/// from_origin)` (the last two where bounded): a lower bound on `d(from,
+/// to)`, since each satisfies every constraint.
+fn distance_lower_bound(
+    (potential, to_origin, from_origin): (&[i64], &[i64], &[i64]),
+    from: usize,
+    to: usize,
+) -> i64 {
+    let mut gap = potential[to] - potential[from];
+    if to_origin[from] != INF && to_origin[to] != INF {
+        gap = gap.max(to_origin[from] - to_origin[to]);
+    }
+    if from_origin[from] != INF && from_origin[to] != INF {
+        gap = gap.max(from_origin[to] - from_origin[from]);
+    }
+    gap
+}
+
+/// The outcome of a bounded search for a short path.
+enum Search {
+    /// Found, of this length (at most the bound).
+    Within(i64),
+    /// None that short.
+    Beyond,
+    /// The search ran out of budget before it could tell.
+    GaveUp,
+}
+
+/// How many distance facts [`Stn::within`] keeps before forgetting them all.
+const MAX_FACTS: usize = 1 << 18;
+/// How many edges added since a `distance > bound` fact was learned are
+/// screened before searching afresh instead.
+const MAX_SCREENED_EDGES: usize = 64;
 
 /// Which per-timepoint value an undo entry restores.
 #[derive(Clone, Copy, Debug)]
@@ -85,7 +144,11 @@ struct Level {
 ///   (shortest paths to/from it) are updated the same way after each addition;
 /// * [`Stn::push`] is O(1); [`Stn::pop`] undoes exactly the changes made since the
 ///   matching push (values from a trail, edges and timepoints by truncation), in
-///   time proportional to their number. The network is never copied.
+///   time proportional to their number. The network is never copied;
+/// * [`Stn::within`] searches (A*, bounded) only when O(1) bounds do not
+///   answer, and remembers what a search established about the pair for as
+///   long as the edges it ran on remain: asked again below, it screens only
+///   the edges added since.
 #[derive(Clone, Debug)]
 pub struct Stn {
     out: Vec<Vec<u32>>,
@@ -98,6 +161,10 @@ pub struct Stn {
     trail: Vec<Undo>,
     levels: Vec<Level>,
     scratch: Scratch,
+    /// The serial of the next edge.
+    next_serial: u64,
+    /// Memo of [`Stn::within`]'s searches, by `(from, to)`.
+    facts: FxHashMap<(u32, u32), DistanceFacts>,
 }
 
 /// Reusable buffers of the Dijkstra runs (reset in O(1) by a generation stamp).
@@ -187,6 +254,8 @@ impl Stn {
             trail: Vec::new(),
             levels: Vec::new(),
             scratch: Scratch::default(),
+            next_serial: 0,
+            facts: FxHashMap::default(),
         };
         stn.add_timepoint();
         stn.from_origin[0] = 0;
@@ -194,9 +263,10 @@ impl Stn {
         stn
     }
 
-    /// The entries popped from the priority queue by every Dijkstra run of
-    /// this network so far (propagation and queries): a deterministic
-    /// measure of the work it did.
+    /// The entries popped from the priority queue by every search of this
+    /// network so far (propagation and queries), plus one for each query
+    /// [`within`](Self::within) answers past its O(1) bounds and one for
+    /// each edge it screens: a deterministic measure of the work it did.
     pub fn work(&self) -> u64 {
         self.scratch.pops
     }
@@ -318,7 +388,9 @@ impl Stn {
             target: t,
             weight: w,
             constraint,
+            serial: self.next_serial,
         });
+        self.next_serial += 1;
         self.out[s as usize].push(e);
         self.inn[t as usize].push(e);
         self.repair_potential(e)?;
@@ -562,24 +634,188 @@ impl Stn {
     ///
     /// Answered in O(1) first when the bounds to and from the origin decide
     /// it: the path through the origin gives `d(from, to) ≤ latest(to) −
-    /// earliest(from)`, and the earliest and the latest schedules, which
-    /// satisfy every constraint, give `d(from, to) ≥ s(to) − s(from)`.
+    /// earliest(from)`, and the schedules kept (the earliest, the latest and
+    /// the potential), which satisfy every constraint, give `d(from, to) ≥
+    /// s(to) − s(from)`.
+    ///
+    /// Then from what earlier searches of the pair established, while the
+    /// edges they ran on remain: a shorter distance stays as short below
+    /// them; a longer one stays longer unless one of the edges added since
+    /// may close a path that short, which the schedules screen each edge for
+    /// ([`still_above`](Self::still_above)). A search below a plan's search
+    /// node so repeats only where the node's constraints may have changed the
+    /// answer.
     pub fn within(&mut self, from: Timepoint, to: Timepoint, bound: i64) -> bool {
+        self.try_within(from, to, bound, u64::MAX)
+            .is_some_and(|within| within)
+    }
+
+    /// [`within`](Self::within), but `None` instead of an answer that would
+    /// take a search popping more than `max_pops` entries (O(1) and
+    /// remembered answers are given whatever the budget).
+    pub fn try_within(
+        &mut self,
+        from: Timepoint,
+        to: Timepoint,
+        bound: i64,
+        max_pops: u64,
+    ) -> Option<bool> {
         if self.check(to).is_err() || self.check(from).is_err() {
-            return false;
+            return Some(false);
         }
         let gap = |a: Option<i64>, b: Option<i64>| a.zip(b).map(|(a, b)| b - a);
         if gap(self.earliest(from), self.latest(to)).is_some_and(|g| g <= bound) {
-            return true;
+            return Some(true);
         }
-        if gap(self.earliest(from), self.earliest(to)).is_some_and(|g| g > bound)
-            || gap(self.latest(from), self.latest(to)).is_some_and(|g| g > bound)
+        if self.schedule_gap(from, to) > bound {
+            return Some(false);
+        }
+        // A query past the O(1) bounds counts as one unit of work, answered
+        // from memory or not.
+        self.scratch.pops += 1;
+        let key = (from.0, to.0);
+        let facts = self.facts.get(&key).copied().unwrap_or_default();
+        if let Some((d, prefix)) = facts.at_most
+            && d <= bound
+            && self.intact(prefix)
         {
-            return false;
+            return Some(true);
         }
-        let limit = bound.saturating_sub(self.potential[to.index()]);
-        self.shortest_path(from, to, Some(limit))
-            .is_some_and(|d| d <= bound)
+        if let Some((d, prefix)) = facts.above
+            && d >= bound
+            && let Some(d) = self.still_above(from, to, d, prefix)
+            && d >= bound
+        {
+            let above = Some((d, self.current_prefix()));
+            self.facts.insert(key, DistanceFacts { above, ..facts });
+            return Some(false);
+        }
+        let found = match self.path_within(from, to, bound, max_pops) {
+            Search::Within(d) => Some(d),
+            Search::Beyond => None,
+            Search::GaveUp => return None,
+        };
+        let prefix = self.current_prefix();
+        let learned = match found {
+            // Settled: the exact distance (never above `bound`).
+            Some(d) => DistanceFacts {
+                at_most: Some((d, prefix)),
+                above: Some((d - 1, prefix)),
+            },
+            None => DistanceFacts {
+                above: Some((bound, prefix)),
+                ..facts
+            },
+        };
+        if self.facts.len() >= MAX_FACTS {
+            self.facts.clear();
+        }
+        self.facts.insert(key, learned);
+        Some(found.is_some_and(|d| d <= bound))
+    }
+
+    /// The largest `s(to) − s(from)` over the schedules kept (each satisfies
+    /// every constraint, so `d(from, to)` is at least as large).
+    fn schedule_gap(&self, from: Timepoint, to: Timepoint) -> i64 {
+        distance_lower_bound(
+            (&self.potential, &self.to_origin, &self.from_origin),
+            from.index(),
+            to.index(),
+        )
+    }
+
+    /// The network's current edges, as a prefix.
+    fn current_prefix(&self) -> EdgePrefix {
+        EdgePrefix {
+            len: self.edges.len(),
+            serial: self.edges.last().map_or(0, |e| e.serial),
+        }
+    }
+
+    /// Whether the first `prefix.len` edges are still those of `prefix`
+    /// (edges are only appended and truncated, and serials never reused).
+    fn intact(&self, prefix: EdgePrefix) -> bool {
+        prefix.len <= self.edges.len()
+            && (prefix.len == 0 || self.edges[prefix.len - 1].serial == prefix.serial)
+    }
+
+    /// Given `d(from, to) > bound` on the edges of `prefix`, a bound that
+    /// `d(from, to)` still exceeds now, if the edges added since are few and
+    /// none may close a shorter path: a path that does enters its first new
+    /// edge `u → v` from a path of old edges, so it is at least as long as
+    /// `gap(from, u) + w(u, v) + gap(v, to)` (the schedules' gaps bound
+    /// distances below). `None` when some edge may, or the prefix is gone.
+    fn still_above(
+        &mut self,
+        from: Timepoint,
+        to: Timepoint,
+        bound: i64,
+        prefix: EdgePrefix,
+    ) -> Option<i64> {
+        if !self.intact(prefix) || self.edges.len() - prefix.len > MAX_SCREENED_EDGES {
+            return None;
+        }
+        let mut above = bound;
+        for k in prefix.len..self.edges.len() {
+            let e = self.edges[k];
+            let (u, v) = (Timepoint(e.source), Timepoint(e.target));
+            let shortest = self.schedule_gap(from, u) + e.weight + self.schedule_gap(v, to);
+            // Every path through the edge is longer than `shortest − 1`.
+            above = above.min(shortest - 1);
+        }
+        // Counted as work: a screened edge is about as costly as a popped entry.
+        self.scratch.pops += (self.edges.len() - prefix.len) as u64;
+        Some(above)
+    }
+
+    /// A* from `from` to `to` for a path no longer than `bound`, guided by
+    /// the schedules' gaps to `to` (each schedule `s` gives the consistent
+    /// lower bound `s(to) − s(x)` on `d(x, to)`, and so does their maximum):
+    /// the distance once `to` is settled (exact, at most `bound`), `None` as
+    /// soon as no path that short can remain. Timepoints that cannot be on
+    /// such a path are never queued.
+    fn path_within(&mut self, from: Timepoint, to: Timepoint, bound: i64, max_pops: u64) -> Search {
+        let sc = &mut self.scratch;
+        sc.start();
+        let schedules = (
+            &self.potential[..],
+            &self.to_origin[..],
+            &self.from_origin[..],
+        );
+        let to_go = |x: usize| distance_lower_bound(schedules, x, to.index());
+        sc.set(from.0, 0, NO_EDGE);
+        sc.heap.push(Reverse((to_go(from.index()), from.0)));
+        let mut budget = max_pops;
+        while let Some(Reverse((key, x))) = sc.heap.pop() {
+            sc.pops += 1;
+            if key > bound {
+                return Search::Beyond;
+            }
+            if budget == 0 {
+                return Search::GaveUp;
+            }
+            budget -= 1;
+            let d = sc.get(x, INF);
+            if key != d + to_go(x as usize) || !sc.settle(x) {
+                continue;
+            }
+            if x == to.0 {
+                return Search::Within(d);
+            }
+            for &f in &self.out[x as usize] {
+                let edge = self.edges[f as usize];
+                let y = edge.target;
+                let cand = d + edge.weight;
+                if cand < sc.get(y, INF) {
+                    let key = cand + to_go(y as usize);
+                    if key <= bound {
+                        sc.set(y, cand, f);
+                        sc.heap.push(Reverse((key, y)));
+                    }
+                }
+            }
+        }
+        Search::Beyond
     }
 
     /// Dijkstra from `from` over reduced costs until `to` is settled, or

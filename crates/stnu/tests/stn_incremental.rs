@@ -158,9 +158,19 @@ fn compare(stn: &mut Stn, model: &Model) -> Result<(), TestCaseError> {
             .into_iter()
             .chain(d.into_iter().flat_map(|d| [d - 1, d, d + 1]))
         {
+            let expected = d.is_some_and(|d| d <= bound);
+            // A bounded search answers right or not at all.
+            let bounded = stn.try_within(x, y, bound, 1);
+            prop_assert!(
+                bounded.is_none_or(|w| w == expected),
+                "try_within({:?}, {:?}, {}, 1)",
+                x,
+                y,
+                bound
+            );
             prop_assert_eq!(
                 stn.within(x, y, bound),
-                d.is_some_and(|d| d <= bound),
+                expected,
                 "within({:?}, {:?}, {})",
                 x,
                 y,
@@ -223,6 +233,51 @@ fn work_counts_the_searches_of_a_query_not_its_fast_paths() {
     // b − a ≤ 3 needs the path a → b: a search.
     assert!(stn.within(a, b, 3));
     assert!(stn.work() > before);
+}
+
+/// A query a search answered is answered again from what the search
+/// established: for one unit of work while no constraint is added, and
+/// after screening only the edges added since when none of them can shorten
+/// the path.
+#[test]
+fn a_searched_answer_is_remembered_until_a_new_edge_may_change_it() {
+    let mut stn = Stn::new();
+    let o = stn.origin();
+    let t: Vec<Timepoint> = (0..5).map(|_| stn.add_timepoint()).collect();
+    for (k, &x) in t.iter().enumerate() {
+        let window = if k < 3 { (0, 100) } else { (200, 300) };
+        stn.add_constraint(o, x, Interval::new(window.0, window.1))
+            .unwrap();
+    }
+    // A chain t0 → t1 → t2, each step of 0 to 10.
+    stn.add_constraint(t[0], t[1], Interval::new(0, 10))
+        .unwrap();
+    stn.add_constraint(t[1], t[2], Interval::new(0, 10))
+        .unwrap();
+    // t2 − t0 ≤ 15 is not entailed (20 is possible), but no schedule kept
+    // tells: a search.
+    let before = stn.work();
+    assert!(!stn.within(t[0], t[2], 15));
+    let searched = stn.work() - before;
+    assert!(searched > 0);
+    let before = stn.work();
+    assert!(!stn.within(t[0], t[2], 15));
+    assert_eq!(stn.work(), before + 1, "asked again: one unit, no search");
+    // t4 at most 50 after t3, both much later than the chain: an edge that
+    // cannot shorten it, screened, not searched.
+    stn.push();
+    stn.add_constraint(t[3], t[4], Interval::at_most(50))
+        .unwrap();
+    let before = stn.work();
+    assert!(!stn.within(t[0], t[2], 15));
+    assert!(stn.work() - before < searched, "screened, not searched");
+    // An edge that does shorten it: t2 − t0 ≤ 12 by t1 − t0 ≤ 2.
+    stn.add_constraint(t[0], t[1], Interval::new(0, 2)).unwrap();
+    assert!(stn.within(t[0], t[2], 15));
+    // Undone, the shorter path is gone again.
+    stn.pop();
+    assert!(!stn.within(t[0], t[2], 15));
+    assert_eq!(stn.try_within(t[0], t[2], 15, 0), Some(false));
 }
 
 #[test]
