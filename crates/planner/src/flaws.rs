@@ -1030,6 +1030,70 @@ pub(crate) mod tests {
             .expect("a corpus model")
     }
 
+    /// `conflicts`, which rechecks only the pairs still open at the level
+    /// above and those of new assertions, finds the pairs that checking every
+    /// pair of a symbol's assertions finds, in the same order, at every node
+    /// of random walks (children drawn at random, undoing a level now and
+    /// then) down two corpus problems, one of them a long plan.
+    #[test]
+    fn conflicts_among_the_open_pairs_are_those_of_all_pairs() {
+        let models = [
+            ("docks", "docks-flat.dom.anml", "docks-flat.1.pb.anml"),
+            (
+                "turnandopen_ipc8-hier",
+                "turnandopen_ipc8-hier.dom.anml",
+                "turnandopen_ipc8-hier.p00.pb.anml",
+            ),
+        ];
+        let (mut checked, mut found) = (0, 0);
+        let mut seed = 11_u64;
+        let mut draw = |n: usize| {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 33) as usize % n.max(1)
+        };
+        for (folder, domain, problem) in models {
+            let model = corpus_model(folder, domain, problem);
+            let mut plan = PartialPlan::new(&model, Controllability::Dynamic)
+                .expect("supported")
+                .expect("consistent");
+            for step in 0..120 {
+                let conflicts = plan.conflicts();
+                let n = plan.assertions.len();
+                let mut all = Vec::new();
+                for i in 0..n {
+                    for j in i + 1..n {
+                        if plan.symbol(i) == plan.symbol(j)
+                            && plan.unentailed_separations(i, j).is_some()
+                        {
+                            all.push((plan.symbol(i).index(), i, j));
+                        }
+                    }
+                }
+                all.sort_unstable();
+                let all: Vec<_> = all.into_iter().map(|(_, i, j)| (i, j)).collect();
+                assert_eq!(conflicts, all, "{problem}, step {step}");
+                checked += 1;
+                found += conflicts.len();
+                let flaws = plan.flaws();
+                let Some(f) = flaws.get(draw(flaws.len())) else {
+                    break;
+                };
+                let rs = plan.resolvers(f);
+                let applied = match rs.get(draw(rs.len())) {
+                    Some(r) if draw(5) > 0 => plan.apply(r),
+                    _ => false,
+                };
+                if !applied {
+                    plan.undo();
+                }
+            }
+        }
+        assert!(
+            checked > 200 && found > 100,
+            "{checked} nodes, {found} pairs"
+        );
+    }
+
     /// `forced_threat` calls a threat forced only when `resolvers` offers
     /// one separation at most, and misses few of those (its searches are
     /// bounded by [`FORCED_CHECK_POPS`]), at every node of a depth-first
