@@ -789,14 +789,16 @@ impl Member {
 ///   per unit of work of the others', 16.4 of 30 s on hier.2c with 34 % of
 ///   the work); of eight, 29 (turnandopen-hier p00 and p01 in 32 and 52 s,
 ///   but hier.2b, hier.2c and tms-hier p06 lost). Session 20 made its
-///   nodes three to five times cheaper (the STN's remembered queries,
-///   threats rechecked only among the pairs still open, bounded forced
-///   checks) and gave it turns of two [`SLICE`]s: on the 20 of those 41
+///   nodes cheaper (the STN's remembered queries, threats rechecked only
+///   among the pairs still open, bounded forced checks: 1 000 nodes of
+///   turnandopen-hier p00 in 8.6 billion instructions instead of 31.2) and
+///   gave it turns of two [`SLICE`]s: on the 20 of those 41
 ///   problems that any build solves slowly or not at all, at 60 s, 13
 ///   solved against 10 on quarter turns (turnandopen-hier p00 and p01 in 25
 ///   and 34 s, hiking p07 in 57 s), none lost; on one slice, 12 (p00 and
-///   p01 in 43 and 58 s); on four, 13 (p00 and p01 in 11 and 15 s, hiking
-///   p07 in 40 s, but hier.2c took 60.05 s and hier.2b 31 s).
+///   p01 in 43 and 58 s); on four (a build whose STN work did not yet
+///   count remembered queries), 13 (p00 and p01 in 11 and 15 s, hiking p07
+///   in 40 s, but hier.2c took 60.05 s and hier.2b 31 s).
 /// - with a task network, the open-flaws dive gives way to an h_add best-first
 ///   search that selects goals first. Measured on the corpus at 20 s with goals
 ///   first in every search: hiking_ipc8-hier p1-2-8 solved (1.2 s) and p1-2-7

@@ -795,10 +795,13 @@ impl Stn {
                 return Search::GaveUp;
             }
             budget -= 1;
-            let d = sc.get(x, INF);
-            if key != d + to_go(x as usize) || !sc.settle(x) {
+            // The heuristic is consistent, so reduced weights are not
+            // negative and the first entry of `x` popped carries its final
+            // distance: a later one is stale.
+            if !sc.settle(x) {
                 continue;
             }
+            let d = sc.get(x, INF);
             if x == to.0 {
                 return Search::Within(d);
             }
