@@ -3,6 +3,8 @@
 //! membership and table constraints (rigid relations, reachable groundings)
 //! kept generalised-arc-consistent. Everything is undone by a trail.
 
+use std::cell::Cell;
+
 use chronicle::{Model, TypeId, Value, ValueType};
 
 use crate::PlanError;
@@ -177,7 +179,15 @@ pub(crate) struct Bindings {
     levels: Vec<Level>,
     queue: Vec<u32>,
     queued: Vec<bool>,
+    /// Work done so far, in the units of [`stnu::Stn::work`]: one per
+    /// [`Bindings::can_unify`], [`REVISION_WORK`] per propagator revision.
+    work: Cell<u64>,
 }
+
+/// The work of one propagator revision, in the units of
+/// [`stnu::Stn::work`] (fitted with [`crate::state::PartialPlan::work`]'s
+/// other weights).
+const REVISION_WORK: u64 = 12;
 
 impl Bindings {
     pub(crate) fn new(tables: Vec<Vec<Vec<u32>>>) -> Bindings {
@@ -213,7 +223,13 @@ impl Bindings {
             levels: Vec::new(),
             queue: Vec::new(),
             queued: Vec::new(),
+            work: Cell::new(0),
         }
+    }
+
+    /// The work done so far (never undone by [`Bindings::pop`]).
+    pub(crate) fn work(&self) -> u64 {
+        self.work.get()
     }
 
     pub(crate) fn push(&mut self) {
@@ -409,6 +425,7 @@ impl Bindings {
     }
 
     fn revise(&mut self, p: u32) -> Result<(), Wipeout> {
+        self.work.set(self.work.get() + REVISION_WORK);
         match self.props[p as usize].clone() {
             Prop::Neq(a, b) => {
                 if let (Arg::Var(v), Arg::Var(w)) = (a, b)
@@ -512,6 +529,7 @@ impl Bindings {
     /// Whether `a = b` is possible: same class, or intersecting domains and no
     /// `≠` between the two classes.
     pub(crate) fn can_unify(&self, a: Arg, b: Arg) -> bool {
+        self.work.set(self.work.get() + 1);
         match (a, b) {
             (Arg::Val(x), Arg::Val(y)) => x == y,
             (Arg::Var(v), Arg::Val(x)) | (Arg::Val(x), Arg::Var(v)) => self.domain(v).contains(x),
@@ -683,6 +701,32 @@ mod tests {
             values.dedup();
         }
         any.then_some(out)
+    }
+
+    /// Work counts one per unification test and [`REVISION_WORK`] per
+    /// revision, and a pop does not take it back.
+    #[test]
+    fn work_counts_unification_tests_and_revisions_and_is_not_undone() {
+        let mut b = Bindings::new(Vec::new());
+        let mut dom = Domain::empty(3);
+        (0..3).for_each(|x| dom.insert(x));
+        let (v, w) = (b.add_var(dom.clone()), b.add_var(dom));
+        assert_eq!(b.work(), 0);
+        assert!(b.can_unify(Arg::Var(v), Arg::Var(w)));
+        assert_eq!(b.work(), 1);
+        b.push();
+        b.post_neq(Arg::Var(v), Arg::Var(w));
+        let mut one = Domain::empty(3);
+        one.insert(1);
+        assert!(b.restrict(v, &one).is_ok());
+        let before = b.work();
+        assert!(b.propagate().is_ok());
+        let revisions = (b.work() - before) / REVISION_WORK;
+        assert!(revisions >= 1 && (b.work() - before).is_multiple_of(REVISION_WORK));
+        assert!(!b.domain(w).contains(1));
+        b.pop();
+        assert!(b.domain(w).contains(1));
+        assert_eq!(b.work(), before + revisions * REVISION_WORK);
     }
 
     proptest! {

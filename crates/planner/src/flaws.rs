@@ -358,6 +358,7 @@ impl PartialPlan<'_> {
     /// orderings merge, the merged list; `None` when the arguments cannot
     /// unify, the windows order the pair, or a disjunct is entailed.
     fn unentailed_separations(&mut self, i: usize, j: usize) -> Option<Separations> {
+        self.pair_checks += 1;
         let (a, b) = (&self.assertions[i].assertion, &self.assertions[j].assertion);
         for (x, y) in a.state_variable.args.iter().zip(&b.state_variable.args) {
             if !self.bindings.can_unify(self.arg(*x), self.arg(*y)) {

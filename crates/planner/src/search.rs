@@ -436,16 +436,20 @@ impl FlawOrder {
 }
 
 /// The work a best-first search of a portfolio does in its turn, in the
-/// units of [`Search::work`]: about 64 expansions of a small problem's node.
+/// units of [`Search::work`]: 7 to 9 ms (70 to 90 ns a unit, see
+/// [`PartialPlan::work`]).
 ///
 /// Turns are measured in work, not in expansions: a dive's deep nodes cost
 /// far more than best-first's shallow ones (on handover-flat.2, with turns
 /// of 64 and 16 expansions, the two dives took 91 % of the time, 1 500
-/// expansions each in 10 s against 6 000 for each best-first search). The
-/// network's work follows the time (correlation 0.89 per expansion there,
-/// 0.16–0.20 µs per unit in each of the four searches) and, unlike the
-/// clock, it keeps the searches deterministic.
-const SLICE: u64 = 32_768;
+/// expansions each in 10 s against 6 000 for each best-first search). Work
+/// follows the time and, unlike the clock, keeps the searches
+/// deterministic. The network's work alone did not follow it well enough:
+/// 96 to 1 644 ns a unit among the searches of one portfolio
+/// (turnandopen_ipc8-hier p02, where the front-to-back search, on the
+/// cheapest units, had 6 s of the 60, and satellite_ipc8-hier p04), since
+/// unification tests, propagation and threat checks were not counted.
+const SLICE: u64 = 3 * 32_768;
 
 /// The work a depth-first search of a portfolio does in its turn: a
 /// quarter of [`SLICE`], so that adding the dives to the portfolio slows the
@@ -456,9 +460,10 @@ const SLICE: u64 = 32_768;
 /// alone) at 60 s.
 const DIVE_SLICE: u64 = SLICE / 4;
 
-/// The work of one expansion besides its network's (flaws, resolvers,
-/// heuristic), in the units of [`Search::work`].
-const EXPANSION_WORK: u64 = 64;
+/// The work of one expansion besides its plan's ([`PartialPlan::work`]:
+/// flaw listing, resolvers, heuristic), in the units of [`Search::work`]
+/// (fitted with the plan's weights: 14 µs).
+const EXPANSION_WORK: u64 = 160;
 
 /// What one expansion step of a [`Search`] found.
 enum Step {
@@ -547,10 +552,10 @@ impl<'m> Search<'m> {
         }))
     }
 
-    /// Its work so far: its network's ([`stnu::Stn::work`]) plus
+    /// Its work so far: its plan's ([`PartialPlan::work`]) plus
     /// [`EXPANSION_WORK`] per expansion.
     fn work(&self) -> u64 {
-        self.plan.stn.work() + EXPANSION_WORK * self.expansions
+        self.plan.work() + EXPANSION_WORK * self.expansions
     }
 
     /// Expands the next open node; on [`Step::Solved`] the plan is the
@@ -798,7 +803,15 @@ impl Member {
 ///   and 34 s, hiking p07 in 57 s), none lost; on one slice, 12 (p00 and
 ///   p01 in 43 and 58 s); on four (a build whose STN work did not yet
 ///   count remembered queries), 13 (p00 and p01 in 11 and 15 s, hiking p07
-///   in 40 s, but hier.2c took 60.05 s and hier.2b 31 s).
+///   in 40 s, but hier.2c took 60.05 s and hier.2b 31 s). Session 21
+///   counted unification tests, revisions and threat checks as work
+///   ([`PartialPlan::work`]): on two slices the new search's share of the
+///   time rose to its share of the work (on turnandopen-hier p02 it had had
+///   6 s of 60 with a quarter of the work), and on those 20 problems 13
+///   were solved (p00 and p01 in 11 and 14 s, hiking p07 in 43 s, none
+///   lost); on four slices, 15 (turnandopen-hier p02 and p03 in 38 and
+///   41 s, hiking p07 in 35 s, none lost; hier.2c in 47 s, blocks full-hier
+///   p05-1 in 46 s). Four kept.
 /// - with a task network, the open-flaws dive gives way to an h_add best-first
 ///   search that selects goals first. Measured on the corpus at 20 s with goals
 ///   first in every search: hiking_ipc8-hier p1-2-8 solved (1.2 s) and p1-2-7
@@ -958,7 +971,7 @@ fn members(config: &PlannerConfig, hierarchical: bool, entirely: bool) -> Vec<Me
                 Member::new(Strategy::BestFirst, Ranking::OpenFlaws, goals_by_time),
                 if entirely {
                     Member {
-                        slices: Some(2),
+                        slices: Some(4),
                         ..Member::front_to_back()
                     }
                 } else {

@@ -673,7 +673,14 @@ pub struct PartialPlan<'m> {
     /// those of assertions added since can conflict, since a safe pair stays
     /// safe. Entries of undone levels are dropped.
     pub(crate) open_pairs: Vec<Option<OpenPairs>>,
+    /// Pairs of assertions checked for a possible conflict so far (see
+    /// [`PartialPlan::work`]).
+    pub(crate) pair_checks: u64,
 }
+
+/// The work of checking one pair of assertions for a conflict, in the
+/// units of [`stnu::Stn::work`] (see [`PartialPlan::work`]).
+const PAIR_CHECK_WORK: u64 = 3;
 
 /// The pairs of assertions `(i, j)`, `i < j < assertions`, that may conflict
 /// in the state of one decision level (see [`PartialPlan::open_pairs`]).
@@ -737,6 +744,7 @@ impl<'m> PartialPlan<'m> {
             next_stamp: 0,
             current_separations: FxHashMap::default(),
             open_pairs: vec![None],
+            pair_checks: 0,
             stn,
         };
         plan.chronicle.variables.clear();
@@ -889,6 +897,20 @@ impl<'m> PartialPlan<'m> {
     /// ([`PartialPlan::set_goals_wait`]).
     pub fn set_goals_commit(&mut self, commit: bool) {
         self.goals_commit = commit;
+    }
+
+    /// The work done on this plan so far, never undone: its network's
+    /// ([`Stn::work`]) plus its bindings' (one per unification test, twelve per
+    /// propagator revision) plus three per pair of assertions checked for a
+    /// conflict. The weights are a least-squares fit of the time the searches
+    /// of a portfolio spent, with 160 per expansion (the portfolio's
+    /// `EXPANSION_WORK`); one unit is 70 to 90 ns. Measured with
+    /// `bench/work-fit` (46 problems, 15 s each): within a portfolio, a
+    /// search's share of the time is within a factor 1.25 of its share of
+    /// this work for 79 % of the searches, 1.87 at worst; with the network's
+    /// work and 64 per expansion, the measure before, for 46 %, 5.5 at worst.
+    pub fn work(&self) -> u64 {
+        self.stn.work() + self.bindings.work() + PAIR_CHECK_WORK * self.pair_checks
     }
 
     /// Number of open decision levels (the node's depth).

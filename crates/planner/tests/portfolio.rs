@@ -89,8 +89,8 @@ fn the_strategy_portfolio_solves_what_the_dives_solve() {
     assert!(nodes_with(&logistics, Strategy::BestFirst, Ranking::Portfolio, 12_000).is_none());
     // Of the eight searches, the h_add dive does a quarter of a best-first
     // search's work per round, and its deep nodes cost more than their
-    // shallow ones: the portfolio needs about 48 times its nodes (10 025
-    // against 210, measured in release).
+    // shallow ones: the portfolio needs about 48 times its nodes at most
+    // (4 411 against 210 in session 21, 10 025 before; measured in release).
     let portfolio = nodes_with(&logistics, Strategy::Portfolio, Ranking::Portfolio, 12_000);
     assert!(portfolio.is_some_and(|n| n <= 48 * dive.unwrap_or(0)));
 }
@@ -120,7 +120,8 @@ fn best_first_and_portfolio(
 #[test]
 fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
     // hiking_ipc8-hier p1-2-8: the portfolio, whose fourth search selects
-    // open goals before tasks, solves it in 7 866 nodes (23 594 in session
+    // open goals before tasks, solves it in 2 835 nodes (7 866 in session
+    // 20, before unification tests and revisions counted as work; 23 594 in session
     // 19, 80 088 in session 18, when the third search was the usual-order dive and not the
     // front-to-back one of an entirely hierarchical problem); no search in
     // the usual flaw order (h_add or open-flaws best-first or dive) does
@@ -137,7 +138,7 @@ fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
 fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() {
     // satellite_ipc8-hier p02: the portfolio, whose fifth search is a
     // bounded dive with goals first, not waiting for tasks, solves it in
-    // 11 514 nodes (17 025 in session 19, 18 797 in session 18). With a best-first search in its place the portfolio did
+    // 3 785 nodes (11 514 in session 20, 17 025 in session 19, 18 797 in session 18). With a best-first search in its place the portfolio did
     // not in 20 s (144 572 nodes). Alone, in 10 s, neither that search as
     // an unbounded dive (117 847 nodes) nor an unbounded goals-first dive
     // whose goals wait (11 248 nodes, depth 1 590) solved it (measured in
@@ -154,15 +155,15 @@ fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() 
 fn the_portfolio_of_a_task_network_gives_its_exact_counts_search_full_turns() {
     // docks-hier hier.2: of the portfolio's searches only the one that
     // counts resolvers exactly solves it in 60 s, alone in 4 640 nodes. The
-    // portfolio solves it in 58 853 nodes with that search on full turns
-    // (48 914 in session 19, before the front-to-back search took two
-    // slices; 46 732 in session 18), in 138 242 on quarter turns (measured
-    // in release).
+    // portfolio solves it in 69 306 nodes with that search on full turns
+    // (session 21, the front-to-back search on four slices; 58 853 in
+    // session 20 on two, 48 914 in session 19; 46 732 in session 18), in
+    // 138 242 on quarter turns in session 18 (measured in release).
     assert!(portfolio_solves(
         "docks-hier",
         "hier.dom.anml",
         "hier.2.pb.anml",
-        70_000
+        90_000
     ));
 }
 
@@ -170,14 +171,14 @@ fn the_portfolio_of_a_task_network_gives_its_exact_counts_search_full_turns() {
 fn the_portfolio_of_a_task_network_ranks_goals_with_tasks_by_time_in_one_search() {
     // tms-hier p05: the portfolio, whose second search ranks open goals
     // with the unrefined tasks by the earliest time each is needed, solves
-    // it in 10 278 nodes (6 877 in session 19; that search alone in 1 288);
-    // best-first in the usual flaw order, h_add and open flaws
-    // interleaved, does not within 12 000, nor either alone within 8 000
-    // (measured in release).
+    // it in 14 190 nodes (10 278 in session 20, 6 877 in session 19; that
+    // search alone in 1 288); best-first in the usual flaw order, h_add and
+    // open flaws interleaved, does not within 20 000, nor either alone
+    // within 8 000 (measured in release).
     let (best_first, portfolio) = best_first_and_portfolio(
         ("tms-hier", "tmshier.dom.anml", "tmshier.p05.pb.anml"),
         Ranking::Portfolio,
-        12_000,
+        20_000,
     );
     assert!(best_first.is_none());
     assert!(portfolio.is_some());
@@ -189,8 +190,8 @@ fn the_portfolio_of_a_flat_problem_has_a_dive_that_does_not_defer_threats() {
     // unbound arguments at once solves it in about 200 nodes; the searches
     // that defer them do not within 50 000 (measured in release, 8 s each).
     // The portfolio, where the four best-first searches do most expansions,
-    // solves it in 14 263 (10 835 in session 19, before the STN's work
-    // counted its remembered queries).
+    // solves it in 13 552 (14 263 in session 20; 10 835 in session 19,
+    // before the STN's work counted its remembered queries).
     assert!(portfolio_solves(
         "satellite_ipc4_timewindows",
         "satellite_ipc4_timewindows.dom.anml",
@@ -204,7 +205,7 @@ fn the_portfolio_of_a_flat_problem_has_a_best_first_search_of_weight_one() {
     // blocks_ipc2 p05-1: open flaws at weight 1 solves it alone in 4 025
     // nodes; best-first at the default weight 3 does not within 100 000
     // nodes with either ranking (measured in release), and the portfolio
-    // solves it in 2 731 (16 391 in session 19).
+    // solves it in 2 699 (2 731 in session 20, 16 391 in session 19).
     let (best_first, portfolio) = best_first_and_portfolio(
         (
             "blocks_ipc2",
@@ -222,8 +223,8 @@ fn the_portfolio_of_a_flat_problem_has_a_best_first_search_of_weight_one() {
 fn the_portfolio_of_a_flat_problem_has_a_search_that_ranks_goals_by_time() {
     // satellite_ipc4_timewindows p05: h_add best-first with open goals
     // ranked by the earliest time they are needed solves it alone in
-    // 0.03 s, on quarter turns in the portfolio in 4 694 nodes (10 384 in
-    // session 19); no other
+    // 0.03 s, on quarter turns in the portfolio in 4 630 nodes (4 694 in
+    // session 20, 10 384 in session 19); no other
     // search of the portfolio does in 8 s, and the portfolio without it
     // did not within 138 000 nodes (measured in release).
     let (best_first, portfolio) = best_first_and_portfolio(
