@@ -444,11 +444,12 @@ impl FlawOrder {
 /// of 64 and 16 expansions, the two dives took 91 % of the time, 1 500
 /// expansions each in 10 s against 6 000 for each best-first search). Work
 /// follows the time and, unlike the clock, keeps the searches
-/// deterministic. The network's work alone did not follow it well enough:
-/// 96 to 1 644 ns a unit among the searches of one portfolio
-/// (turnandopen_ipc8-hier p02, where the front-to-back search, on the
-/// cheapest units, had 6 s of the 60, and satellite_ipc8-hier p04), since
-/// unification tests, propagation and threat checks were not counted.
+/// deterministic. The network's work alone did not follow it well enough,
+/// since unification tests, propagation and threat checks were not
+/// counted: 97 to 739 ns a unit among the searches of turnandopen_ipc8-hier
+/// p02's portfolio (the front-to-back search, on the cheapest units, had
+/// 6 s of the 60), 145 to 1 644 ns among those of satellite_ipc8-hier
+/// p04's.
 const SLICE: u64 = 3 * 32_768;
 
 /// The work a depth-first search of a portfolio does in its turn: a
