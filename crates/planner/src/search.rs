@@ -436,8 +436,8 @@ impl FlawOrder {
 }
 
 /// The work a best-first search of a portfolio does in its turn, in the
-/// units of [`Search::work`]: 7 to 9 ms (70 to 90 ns a unit, see
-/// [`PartialPlan::work`]).
+/// units of [`Search::work`]: about 7 to 9 ms, computed from the time of a
+/// unit (68 to 87 ns, see [`PartialPlan::work`]), not timed.
 ///
 /// Turns are measured in work, not in expansions: a dive's deep nodes cost
 /// far more than best-first's shallow ones (on handover-flat.2, with turns
@@ -507,8 +507,7 @@ impl<'m> Search<'m> {
             order,
             bounded,
             weight,
-            quarter_turns,
-            slices,
+            turn,
         }: Member,
     ) -> Result<Option<Search<'m>>, PlanError> {
         let model = prep.model;
@@ -540,11 +539,9 @@ impl<'m> Search<'m> {
             weight: u64::from(weight.unwrap_or(config.heuristic_weight)),
             expansions: 0,
             allowance: 0,
-            slice: match slices {
-                Some(n) => n * SLICE,
-                None if quarter_turns || (strategy == Strategy::DepthFirst && !bounded) => {
-                    DIVE_SLICE
-                }
+            slice: match turn {
+                Some(work) => work,
+                None if strategy == Strategy::DepthFirst && !bounded => DIVE_SLICE,
                 None => SLICE,
             },
             hierarchical: !model.problem().tasks.is_empty(),
@@ -659,13 +656,12 @@ struct Member {
     /// The heuristic's weight in a best-first search; `None`:
     /// [`PlannerConfig::heuristic_weight`].
     weight: Option<u32>,
-    /// Turns of [`DIVE_SLICE`] work, as an unbounded dive's, for a
-    /// best-first search that solves few problems, but those in few nodes.
-    quarter_turns: bool,
-    /// Turns of this many [`SLICE`]s of work instead, whatever the
-    /// strategy (the front-to-back search of an entirely hierarchical
-    /// problem's portfolio, see [`members`]).
-    slices: Option<u64>,
+    /// The work of each of its turns, whatever the strategy; `None`: an
+    /// unbounded dive's [`DIVE_SLICE`], any other search's [`SLICE`].
+    /// [`DIVE_SLICE`] for a best-first search that solves few problems, but
+    /// those in few nodes; several slices for the front-to-back search of an
+    /// entirely hierarchical problem's portfolio (see [`members`]).
+    turn: Option<u64>,
 }
 
 impl Member {
@@ -676,8 +672,7 @@ impl Member {
             order,
             bounded: false,
             weight: None,
-            quarter_turns: false,
-            slices: None,
+            turn: None,
         }
     }
 
@@ -963,7 +958,7 @@ fn members(config: &PlannerConfig, hierarchical: bool, entirely: bool) -> Vec<Me
             ..FlawOrder::DEFAULT
         };
         let waiting_by_arguments = Member {
-            quarter_turns: true,
+            turn: Some(DIVE_SLICE),
             ..Member::waiting_by_arguments()
         };
         return if hierarchical {
@@ -972,7 +967,7 @@ fn members(config: &PlannerConfig, hierarchical: bool, entirely: bool) -> Vec<Me
                 Member::new(Strategy::BestFirst, Ranking::OpenFlaws, goals_by_time),
                 if entirely {
                     Member {
-                        slices: Some(4),
+                        turn: Some(4 * SLICE),
                         ..Member::front_to_back()
                     }
                 } else {
@@ -1003,12 +998,12 @@ fn members(config: &PlannerConfig, hierarchical: bool, entirely: bool) -> Vec<Me
                 })
                 .by_abstraction(),
                 Member {
-                    quarter_turns: true,
+                    turn: Some(DIVE_SLICE),
                     ..best_first(Ranking::HAdd).by_abstraction()
                 },
                 Member {
                     order: exact_counts,
-                    quarter_turns: true,
+                    turn: Some(DIVE_SLICE),
                     ..Member::weighted(Ranking::HAdd, 1)
                 },
                 Member::weighted(Ranking::OpenFlaws, 2),

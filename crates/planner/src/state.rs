@@ -904,7 +904,7 @@ impl<'m> PartialPlan<'m> {
     /// propagator revision) plus three per pair of assertions checked for a
     /// conflict. The weights are a least-squares fit of the time the searches
     /// of a portfolio spent, with 160 per expansion (the portfolio's
-    /// `EXPANSION_WORK`); one unit is 70 to 90 ns. Measured with
+    /// `EXPANSION_WORK`); one unit is 68 to 87 ns (two fits). Measured with
     /// `bench/work-fit` (46 problems, 15 s each): within a portfolio, a
     /// search's share of the time is within a factor 1.25 of its share of
     /// this work for 79 % of the searches, 1.87 at worst; with the network's
