@@ -787,7 +787,9 @@ impl PartialPlan<'_> {
 
     /// Those of the unrefined tasks `candidates` some refinement of which
     /// may change the state variable of goal `a` early enough to support it
-    /// (by its ground state variable when goals wait by arguments), at most
+    /// (when goals wait by arguments: its ground state variable, and when
+    /// they commit the value `a` needs, see [`PartialPlan::changed_key`]),
+    /// at most
     /// `limit`: the tasks it waits for, or may be committed to. `sets` keeps
     /// each task's ground change set ([`PartialPlan::task_change_set`]) once
     /// built, for the goals of one listing.

@@ -192,16 +192,17 @@ pub(crate) struct Reachability {
     changes: Option<TaskChanges>,
 }
 
-/// The ground state variables that each ground task may change: a change
-/// of a primitive action of the task or of a method of it, or one its
-/// subtasks may change, recursively (a least fixpoint over the ground
-/// refinements of [`task_costs`]). It tells an open goal whether an
-/// unrefined task may bring in its supporter.
+/// The ground state variables that each ground task may change, and the
+/// values it may give them: a change of a primitive action of the task or
+/// of a method of it, or one its subtasks may change, recursively (a least
+/// fixpoint over the ground refinements of [`task_costs`]). It tells an
+/// open goal whether an unrefined task may bring in its supporter: one that
+/// ends with the value the goal needs, when that value is known.
 #[derive(Clone, Debug)]
 pub(crate) struct TaskChanges {
-    /// The ground state variables some ground refinement changes, by
-    /// (symbol, arguments).
-    keys: HashMap<GroundStateVariable, usize>,
+    /// The ground state variables some ground refinement changes, and the
+    /// values it gives them.
+    keys: HashMap<ChangeKey, usize>,
     /// Per task symbol, per ground task's arguments: its set in `sets`.
     tasks: Vec<HashMap<Vec<u32>, usize>>,
     /// Per ground task: a bit set over `keys`.
@@ -215,19 +216,21 @@ const MAX_CHANGE_BITS: usize = 1 << 28;
 /// A ground state variable: its symbol and its arguments' values.
 type GroundStateVariable = (usize, Vec<u32>);
 
+/// What a ground change is known by in [`TaskChanges`]: its ground state
+/// variable, or that and the value it gives it.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+enum ChangeKey {
+    Variable(GroundStateVariable),
+    Value(Fluent),
+}
+
 /// A reachable ground primitive action, for [`task_costs`]: its
 /// conditions' summed h_add cost, its task, its parameters (the task's
-/// arguments), the ground state variables it changes, and the ground
+/// arguments), the ground fluents its changes give, and the ground
 /// subtasks of its body (an action without methods may still name
 /// subtasks, as `turn_and_open` names `turn_doorknob` and `open_door`;
 /// `None` if one is outside the universe).
-type GroundPrimitive = (
-    u64,
-    usize,
-    Vec<u32>,
-    Vec<GroundStateVariable>,
-    Option<Vec<GroundTask>>,
-);
+type GroundPrimitive = (u64, usize, Vec<u32>, Vec<Fluent>, Option<Vec<GroundTask>>);
 
 /// Per task, the cost of each ground task by its arguments
 /// ([`task_costs`]), and what the ground tasks may change.
@@ -249,10 +252,10 @@ type GroundRefinement = (usize, u64, Vec<usize>);
 /// brings in. `condition_cost` is a condition fluent's h_add cost
 /// (`u64::MAX`: unreachable); `primitive` lists the reachable ground
 /// primitive actions as (their conditions' summed cost, their task, their
-/// parameters, which are the task's arguments, the ground state variables
-/// they change, and the ground subtasks their bodies name, refined with
+/// parameters, which are the task's arguments, the ground fluents their
+/// changes give, and the ground subtasks their bodies name, refined with
 /// them). With the costs come the ground state variables each ground task
-/// may change ([`TaskChanges`]). `None` when grounding the methods exceeds
+/// may change, and the values it may give them ([`TaskChanges`]). `None` when grounding the methods exceeds
 /// `budget` or meets a value outside the universe.
 fn task_costs(
     model: &Model,
@@ -263,10 +266,18 @@ fn task_costs(
     budget: &mut Budget,
 ) -> Option<GroundTasks> {
     let mut index: HashMap<(usize, Vec<u32>), usize> = HashMap::new();
-    let mut keys: HashMap<GroundStateVariable, usize> = HashMap::new();
-    let key = |k: GroundStateVariable, keys: &mut HashMap<GroundStateVariable, usize>| {
-        let n = keys.len();
-        *keys.entry(k).or_insert(n)
+    let mut keys: HashMap<ChangeKey, usize> = HashMap::new();
+    // A change gives its refinement two keys: its state variable's and its
+    // fluent's.
+    let keys_of = |(sv, args, v): Fluent, keys: &mut HashMap<ChangeKey, usize>| {
+        let mut key = |k: ChangeKey| {
+            let n = keys.len();
+            *keys.entry(k).or_insert(n)
+        };
+        [
+            key(ChangeKey::Variable((sv, args.clone()))),
+            key(ChangeKey::Value((sv, args, v))),
+        ]
     };
     // Per ground refinement (as `refinements`): the keys it changes itself.
     let mut own: Vec<Vec<usize>> = Vec::new();
@@ -283,7 +294,12 @@ fn task_costs(
             .map(|(s, sargs)| ground(*s, sargs.clone(), &mut index))
             .collect();
         refinements.push((t, *fixed, subs));
-        own.push(changed.iter().map(|k| key(k.clone(), &mut keys)).collect());
+        own.push(
+            changed
+                .iter()
+                .flat_map(|f| keys_of(f.clone(), &mut keys))
+                .collect(),
+        );
     }
     for (m, method) in model.methods().iter().enumerate() {
         let ch = &method.chronicle;
@@ -331,14 +347,11 @@ fn task_costs(
                 };
                 let mut changed = Vec::new();
                 for a in ch.all_assertions().filter(|a| a.is_change()) {
-                    let Some(kargs) = terms(&a.state_variable.args) else {
+                    let Some(f) = fluent(a, a.end_value()) else {
                         failed = true;
                         return;
                     };
-                    changed.push(key(
-                        (a.state_variable.state_variable.index(), kargs),
-                        &mut keys,
-                    ));
+                    changed.extend(keys_of(f, &mut keys));
                 }
                 let t = ground(method.task.index(), args, &mut index);
                 refinements.push((t, fixed, subs));
@@ -756,13 +769,7 @@ impl Reachability {
             .iter()
             .filter_map(|(pre, eff, i, params, subtasks)| {
                 let fixed = capped_sum(0, pre.iter().map(|&p| cost[p]))?;
-                let changed = eff
-                    .iter()
-                    .map(|(f, _)| {
-                        let (sv, args, _) = by_index[f];
-                        (*sv, args.clone())
-                    })
-                    .collect();
+                let changed = eff.iter().map(|(f, _)| by_index[f].clone()).collect();
                 Some((
                     fixed,
                     model.actions()[*i].task.index(),
@@ -795,23 +802,33 @@ impl Reachability {
 }
 
 impl PartialPlan<'_> {
-    /// The index of assertion `a`'s ground state variable among those of
-    /// [`TaskChanges`]: `Some(None)` when no ground task changes it, `None`
-    /// when the analysis does not say (capped, or an argument unbound).
+    /// The index among the keys of [`TaskChanges`] of the change that may
+    /// support assertion `a`: when goals commit to tasks, its ground state
+    /// variable given the value `a` needs, if that value is bound; else its
+    /// ground state variable. (Goals that wait wait for any change of it:
+    /// waiting by value too, handover-hier.4 took 24.9 s in the portfolio
+    /// instead of 2.4, 138 951 nodes instead of 18 612.)
+    /// `Some(None)` when no ground task makes such a change, `None` when the
+    /// analysis does not say (capped, or an argument unbound).
     pub(crate) fn changed_key(&self, a: usize) -> Option<Option<usize>> {
         let changes = self.prep.reach.as_ref()?.changes.as_ref()?;
-        let sv = &self.assertions[a].assertion.state_variable;
+        let alpha = &self.assertions[a].assertion;
+        let sv = &alpha.state_variable;
         let args = sv
             .args
             .iter()
             .map(|&x| self.bound_value(x))
             .collect::<Option<Vec<u32>>>()?;
-        Some(
-            changes
-                .keys
-                .get(&(sv.state_variable.index(), args))
-                .copied(),
-        )
+        let symbol = sv.state_variable.index();
+        let value = alpha
+            .start_value()
+            .filter(|_| self.goals_commit)
+            .and_then(|v| self.bound_value(v));
+        let key = match value {
+            Some(v) => ChangeKey::Value((symbol, args, v)),
+            None => ChangeKey::Variable((symbol, args)),
+        };
+        Some(changes.keys.get(&key).copied())
     }
 
     /// The ground state variables (a bit set over those of [`TaskChanges`])
@@ -1080,6 +1097,42 @@ mod tests {
         let hop = "[0, 100] hop(r1);";
         assert!(!listed(hop, "r1.at", true));
         assert!(listed(hop, "r2.at", true));
+    }
+
+    /// Committing goals by arguments, a goal whose value is known is
+    /// committed only to a task that may give its state variable that
+    /// value: `move(r1, b)` brings `r1.at` to `b` and never to `a`, so
+    /// `r1.at == a` may not be committed to it, and `r1.at == b` may. Goals
+    /// that wait keep waiting for any task that may change their ground
+    /// state variable: `r1.at == a` waits for `move(r1, b)`.
+    #[test]
+    fn a_goal_is_committed_by_arguments_only_to_a_task_that_may_give_its_value() {
+        let problem = |goal: &str| format!("{ROBOTS} [0, 100] move(r1, b); [50] {goal};");
+        let committable = |goal: &str| {
+            with_phi0(&problem(goal), |plan| {
+                plan.set_goals_wait(false);
+                plan.set_goals_wait_by_arguments(true);
+                plan.set_goals_commit(true);
+                let flaws = plan.flaws();
+                let goal = flaws
+                    .iter()
+                    .find(|f| matches!(f, crate::Flaw::UnsupportedAssertion(_)))
+                    .expect("the goal, listed");
+                plan.resolvers(goal)
+                    .iter()
+                    .any(|r| matches!(r, crate::Resolver::CommitToTask { .. }))
+            })
+        };
+        assert!(!committable("r1.at == a"));
+        assert!(committable("r1.at == b"));
+        let waits = with_phi0(&problem("r1.at == a"), |plan| {
+            plan.set_goals_wait_by_arguments(true);
+            !plan
+                .flaws()
+                .iter()
+                .any(|f| matches!(f, crate::Flaw::UnsupportedAssertion(_)))
+        });
+        assert!(waits);
     }
 
     /// Ground task costs are the least fixpoint: `go(x, y)` costs one plus

@@ -336,8 +336,8 @@ fn flaw_class(plan: &PartialPlan<'_>, order: FlawOrder, f: &Flaw) -> (u8, i64, u
             Flaw::ConflictingAssertions(i, j) => {
                 (4, plan.earliest_need(*i).max(plan.earliest_need(*j)), 0)
             }
-            Flaw::UnrefinedTask(t) => (4, plan.earliest_start(*t), 1),
-            Flaw::UnsupportedAssertion(a) => (4, plan.earliest_need(*a), 2),
+            Flaw::UnsupportedAssertion(a) => (4, plan.earliest_need(*a), 1),
+            Flaw::UnrefinedTask(t) => (4, plan.earliest_start(*t), 2),
             _ => (5, 0, 0),
         };
     }
@@ -365,7 +365,7 @@ type Probed = Vec<Option<bool>>;
 /// first), other, deferred threat), the abstraction level of a goal's state
 /// variable or the earliest start of a task (or time a goal is needed, or a
 /// threat's later assertion starts), which kind goes first at the same time
-/// (threat, task, goal; earliest first only), the number of resolvers.
+/// (threat, goal, task; earliest first only), the number of resolvers.
 type SelectionKey = (u8, i64, u8, usize);
 
 /// How [`select`] departs from its default order.
@@ -414,10 +414,18 @@ struct FlawOrder {
     goals_commit: bool,
     /// Every flaw ranks by the earliest time it is about (a task's start,
     /// the time a goal is needed, the later start of a threat's two
-    /// assertions), threats before tasks before goals at the same time, as
-    /// FAPE's flaw order for entirely hierarchical problems (`earliest`,
-    /// `threats`, `hier-fifo`, `ogf`) does: the plan is refined front to
-    /// back.
+    /// assertions), as FAPE's flaw order for entirely hierarchical problems
+    /// (`earliest` first) does: the plan is refined front to back. At the
+    /// same time threats come first, then goals, then tasks: a method's
+    /// conditions at its start are linked before its subtasks, which may
+    /// start at the same time, are refined. With tasks before goals (FAPE's
+    /// `hier-fifo` before `ogf`) the search alone did not solve blocks
+    /// full-hier p04-0 to p04-2 in 20 s: `uncover(onA)` was refined before
+    /// `[start] on(onA) == a` said what `onA` is, to a depth of 6 852 in
+    /// 60 s on p05-0. Goals first: p04-0, p04-1, p04-2 in 1 933, 16 623 and
+    /// 6 516 nodes, docks-full-hier p0 in 428 nodes instead of 5 541,
+    /// hiking p03 in 1 033 instead of 3 805, turnandopen_ipc8-hier p00 in
+    /// 2 439 instead of 2 584 (release, `--strategy front-to-back`).
     earliest_first: bool,
 }
 
@@ -1715,25 +1723,31 @@ action unload() {
     }
 
     /// Refining front to back, a goal needed at 15 ranks after the task that
-    /// may start at 0 and before the one that may start at 20; goals in the
-    /// usual order rank after every task.
+    /// may start at 0 and before the one that may start at 20, and a goal
+    /// needed at 0 before the task that may start then; goals in the usual
+    /// order rank after every task.
     #[test]
     fn earliest_first_ranks_goals_and_tasks_by_the_time_they_are_about() {
-        let m = model(&format!("{TWO_TASKS} [15] loc == r1;"));
+        let m = model(&format!("{TWO_TASKS} [15] loc == r1; [0] loc == r0;"));
         let mut plan = phi0(&m);
         plan.set_goals_wait(false);
-        let goal = plan
+        let goals: Vec<Flaw> = plan
             .flaws()
             .into_iter()
-            .find(|f| matches!(f, Flaw::UnsupportedAssertion(_)))
-            .expect("the goal, listed");
+            .filter(|f| matches!(f, Flaw::UnsupportedAssertion(_)))
+            .collect();
+        let [goal, at_start] = &goals[..] else {
+            panic!("the two goals, listed: {goals:?}");
+        };
         let (visit, tour) = (Flaw::UnrefinedTask(0), Flaw::UnrefinedTask(1));
         let rank = |order, f: &Flaw| flaw_class(&plan, order, f);
         let earliest = Member::front_to_back().order;
-        assert!(rank(earliest, &tour) < rank(earliest, &goal));
-        assert!(rank(earliest, &goal) < rank(earliest, &visit));
+        assert_eq!(rank(earliest, at_start).1, rank(earliest, &tour).1);
+        assert!(rank(earliest, at_start) < rank(earliest, &tour));
+        assert!(rank(earliest, &tour) < rank(earliest, goal));
+        assert!(rank(earliest, goal) < rank(earliest, &visit));
         let usual = FlawOrder::DEFAULT;
-        assert!(rank(usual, &visit) < rank(usual, &goal));
+        assert!(rank(usual, &visit) < rank(usual, goal));
     }
 
     #[test]

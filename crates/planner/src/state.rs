@@ -884,6 +884,10 @@ impl<'m> PartialPlan<'m> {
     /// take) change its ground state variable, instead of every task that
     /// may change its state variable's symbol. Needs the goal's arguments
     /// bound and the methods grounded; otherwise the goal waits as before.
+    /// When goals commit to tasks ([`set_goals_commit`](Self::set_goals_commit)),
+    /// a goal is committed only to such a task, and, if the value it needs
+    /// is bound, only to one that may give its ground state variable that
+    /// value.
     pub fn set_goals_wait_by_arguments(&mut self, by_arguments: bool) {
         self.goals_wait_by_arguments = by_arguments;
     }

@@ -120,8 +120,9 @@ fn best_first_and_portfolio(
 #[test]
 fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
     // hiking_ipc8-hier p1-2-8: the portfolio, whose fourth search selects
-    // open goals before tasks, solves it in 2 835 nodes (7 866 in session
-    // 20, before unification tests and revisions counted as work; 23 594 in session
+    // open goals before tasks, solves it in 2 876 nodes (2 835 in session
+    // 21; 7 866 in session 20, before unification tests and revisions
+    // counted as work; 23 594 in session
     // 19, 80 088 in session 18, when the third search was the usual-order dive and not the
     // front-to-back one of an entirely hierarchical problem); no search in
     // the usual flaw order (h_add or open-flaws best-first or dive) does
@@ -155,15 +156,16 @@ fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() 
 fn the_portfolio_of_a_task_network_gives_its_exact_counts_search_full_turns() {
     // docks-hier hier.2: of the portfolio's searches only the one that
     // counts resolvers exactly solves it in 60 s, alone in 4 640 nodes. The
-    // portfolio solves it in 69 306 nodes with that search on full turns
-    // (session 21, the front-to-back search on four slices; 58 853 in
-    // session 20 on two, 48 914 in session 19; 46 732 in session 18), in
-    // 138 242 on quarter turns in session 18 (measured in release).
+    // portfolio solves it in 79 695 nodes with that search on full turns
+    // (session 22; 69 306 in session 21, the front-to-back search on four
+    // slices; 58 853 in session 20 on two, 48 914 in session 19; 46 732 in
+    // session 18), in 138 242 on quarter turns in session 18 (measured in
+    // release).
     assert!(portfolio_solves(
         "docks-hier",
         "hier.dom.anml",
         "hier.2.pb.anml",
-        90_000
+        100_000
     ));
 }
 
