@@ -209,8 +209,8 @@ pub(crate) struct TaskChanges {
     sets: Vec<Vec<u64>>,
 }
 
-/// The most bits [`TaskChanges`] keeps (ground tasks times ground state
-/// variables): 32 MiB.
+/// The most bits [`TaskChanges`] keeps (ground tasks times keys: ground
+/// state variables, and the values their changes give): 32 MiB.
 const MAX_CHANGE_BITS: usize = 1 << 28;
 
 /// A ground state variable: its symbol and its arguments' values.
@@ -255,8 +255,9 @@ type GroundRefinement = (usize, u64, Vec<usize>);
 /// parameters, which are the task's arguments, the ground fluents their
 /// changes give, and the ground subtasks their bodies name, refined with
 /// them). With the costs come the ground state variables each ground task
-/// may change, and the values it may give them ([`TaskChanges`]). `None` when grounding the methods exceeds
-/// `budget` or meets a value outside the universe.
+/// may change, and the values it may give them ([`TaskChanges`]). `None`
+/// when grounding the methods exceeds `budget` or meets a value outside the
+/// universe.
 fn task_costs(
     model: &Model,
     values: &Values,
