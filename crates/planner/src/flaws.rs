@@ -789,10 +789,10 @@ impl PartialPlan<'_> {
     /// may change the state variable of goal `a` early enough to support it
     /// (when goals wait by arguments: its ground state variable, and when
     /// they commit the value `a` needs, see [`PartialPlan::changed_key`]),
-    /// at most
-    /// `limit`: the tasks it waits for, or may be committed to. `sets` keeps
-    /// each task's ground change set ([`PartialPlan::task_change_set`]) once
-    /// built, for the goals of one listing.
+    /// at most `limit`: the tasks it waits for, or may be committed to.
+    /// `sets` keeps each task's ground change set
+    /// ([`PartialPlan::task_change_set`]) once built, for the goals of one
+    /// listing.
     fn tasks_that_may_support(
         &mut self,
         a: usize,
