@@ -1531,6 +1531,23 @@ action unload() {
         assert!(solved.is_some(), "{solved:?}");
     }
 
+    /// Blocks full-hier p04-0 (entirely hierarchical): refining front to
+    /// back with goals before the tasks that may start with them, the
+    /// search solves it alone in 1 933 nodes (0.08 s in release); with
+    /// tasks first it does not within this budget (session 21's build: not
+    /// in 20 s, 6 867 nodes), refining `uncover(onA)` before linking
+    /// `[start] on(onA) == a`.
+    #[test]
+    fn the_front_to_back_search_solves_blocks_full_hier_p04_0() {
+        let m = crate::flaws::tests::corpus_model(
+            "blocks_ipc2-full-hier",
+            "blocks_ipc2-full-hier.dom.anml",
+            "blocks_ipc2-full-hier.p04-0.pb.anml",
+        );
+        let solved = nodes_alone(&m, Member::front_to_back(), 2_500);
+        assert!(solved.is_some(), "{solved:?}");
+    }
+
     /// [`select`] as first written: every resolver of every flaw looked at
     /// is listed and, with exact counts, applied (penalised ones too).
     fn select_probing_all(
