@@ -166,7 +166,7 @@ impl PartialPlan<'_> {
             }
             let waits = !open_tasks.is_empty()
                 && !self
-                    .tasks_that_may_support(i, &open_tasks, 1, &mut sets)
+                    .tasks_that_may_support(i, &open_tasks, 1, &mut sets, false)
                     .is_empty();
             if !waits {
                 flaws.push(Flaw::UnsupportedAssertion(i));
@@ -739,7 +739,8 @@ impl PartialPlan<'_> {
                 .filter(|&k| committed.is_none_or(|t| self.descends_from(self.tasks[k].owner, t)))
                 .collect();
             let left = limit - out.len();
-            let tasks = self.tasks_that_may_support(a, &candidates, left, &mut HashMap::new());
+            let tasks =
+                self.tasks_that_may_support(a, &candidates, left, &mut HashMap::new(), true);
             for task in tasks {
                 out.push(Resolver::CommitToTask { task, supported: a });
             }
@@ -787,9 +788,10 @@ impl PartialPlan<'_> {
 
     /// Those of the unrefined tasks `candidates` some refinement of which
     /// may change the state variable of goal `a` early enough to support it
-    /// (when goals wait by arguments: its ground state variable, and when
-    /// they commit the value `a` needs, see [`PartialPlan::changed_key`]),
-    /// at most `limit`: the tasks it waits for, or may be committed to.
+    /// (when goals wait by arguments: its ground state variable, and with
+    /// `by_value` the value `a` needs, see [`PartialPlan::changed_key`]), at
+    /// most `limit`: the tasks it waits for, or (`by_value`) may be
+    /// committed to.
     /// `sets` keeps each task's ground change set
     /// ([`PartialPlan::task_change_set`]) once built, for the goals of one
     /// listing.
@@ -799,10 +801,11 @@ impl PartialPlan<'_> {
         candidates: &[usize],
         limit: usize,
         sets: &mut TaskChangeSets,
+        by_value: bool,
     ) -> Vec<usize> {
         let (sv, needed_at) = (self.symbol(a).index(), self.assertions[a].assertion.start);
         let key = if self.goals_wait_by_arguments {
-            self.changed_key(a)
+            self.changed_key(a, by_value)
         } else {
             None
         };

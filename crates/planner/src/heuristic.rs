@@ -804,14 +804,15 @@ impl Reachability {
 
 impl PartialPlan<'_> {
     /// The index among the keys of [`TaskChanges`] of the change that may
-    /// support assertion `a`: when goals commit to tasks, its ground state
-    /// variable given the value `a` needs, if that value is bound; else its
-    /// ground state variable. (Goals that wait wait for any change of it:
-    /// waiting by value too, handover-hier.4 took 24.9 s in the portfolio
-    /// instead of 2.4, 138 951 nodes instead of 18 612.)
-    /// `Some(None)` when no ground task makes such a change, `None` when the
-    /// analysis does not say (capped, or an argument unbound).
-    pub(crate) fn changed_key(&self, a: usize) -> Option<Option<usize>> {
+    /// support assertion `a`: with `by_value` (a goal being committed to a
+    /// task), its ground state variable given the value `a` needs, if that
+    /// value is bound; else its ground state variable. (Goals that wait
+    /// wait for any change of it: waiting by value too, handover-hier.4
+    /// took 24.9 s in the portfolio instead of 2.4, 138 951 nodes instead
+    /// of 18 612.) `Some(None)` when no ground task makes such a change,
+    /// `None` when the analysis does not say (capped, or an argument
+    /// unbound).
+    pub(crate) fn changed_key(&self, a: usize, by_value: bool) -> Option<Option<usize>> {
         let changes = self.prep.reach.as_ref()?.changes.as_ref()?;
         let alpha = &self.assertions[a].assertion;
         let sv = &alpha.state_variable;
@@ -823,7 +824,7 @@ impl PartialPlan<'_> {
         let symbol = sv.state_variable.index();
         let value = alpha
             .start_value()
-            .filter(|_| self.goals_commit)
+            .filter(|_| by_value)
             .and_then(|v| self.bound_value(v));
         let key = match value {
             Some(v) => ChangeKey::Value((symbol, args, v)),
