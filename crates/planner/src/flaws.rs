@@ -309,7 +309,8 @@ impl PartialPlan<'_> {
                 if self.safe_pairs.contains(&(a, b)) {
                     continue;
                 }
-                if let Some((raw, merged)) = self.unentailed_separations(a, b) {
+                // An entailed disjunct is possible: no need to ask first.
+                if let Some((raw, merged)) = self.candidate_separations(a, b) {
                     let disjuncts = merged.as_deref().unwrap_or(&raw);
                     if !disjuncts
                         .iter()
@@ -358,6 +359,19 @@ impl PartialPlan<'_> {
     /// orderings merge, the merged list; `None` when the arguments cannot
     /// unify, the windows order the pair, or a disjunct is entailed.
     fn unentailed_separations(&mut self, i: usize, j: usize) -> Option<Separations> {
+        let (raw, merged) = self.candidate_separations(i, j)?;
+        let disjuncts: &[Vec<Constraint>] = merged.as_deref().unwrap_or(&raw);
+        if disjuncts.iter().any(|d| self.entails_all(d)) {
+            return None;
+        }
+        Some((raw, merged))
+    }
+
+    /// The cached disjuncts of the pair and the merged list, as in
+    /// [`unentailed_separations`](Self::unentailed_separations), but without
+    /// asking whether one is entailed: `None` only when the arguments cannot
+    /// unify or the windows order the pair.
+    fn candidate_separations(&mut self, i: usize, j: usize) -> Option<Separations> {
         self.pair_checks += 1;
         let (a, b) = (&self.assertions[i].assertion, &self.assertions[j].assertion);
         for (x, y) in a.state_variable.args.iter().zip(&b.state_variable.args) {
@@ -371,10 +385,6 @@ impl PartialPlan<'_> {
         }
         let raw = self.raw_separations(i, j)?;
         let merged = self.merge_meetings(&raw);
-        let disjuncts: &[Vec<Constraint>] = merged.as_deref().unwrap_or(&raw);
-        if disjuncts.iter().any(|d| self.entails_all(d)) {
-            return None;
-        }
         Some((raw, merged))
     }
 

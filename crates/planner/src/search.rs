@@ -502,6 +502,8 @@ struct Search<'m> {
     hierarchical: bool,
     order: FlawOrder,
     controllability: Controllability,
+    /// See [`Member::drops_dead_children`].
+    drops_dead_children: bool,
 }
 
 impl<'m> Search<'m> {
@@ -516,6 +518,7 @@ impl<'m> Search<'m> {
             bounded,
             weight,
             turn,
+            drops_dead_children,
         }: Member,
     ) -> Result<Option<Search<'m>>, PlanError> {
         let model = prep.model;
@@ -555,6 +558,7 @@ impl<'m> Search<'m> {
             hierarchical: !model.problem().tasks.is_empty(),
             order,
             controllability: config.controllability,
+            drops_dead_children,
         }))
     }
 
@@ -601,7 +605,12 @@ impl<'m> Search<'m> {
         let depth = self.nodes[id as usize].depth + 1;
         let mut children = Vec::new();
         for r in resolvers {
+            let first_new = plan.assertions.len();
             if plan.apply(&r) {
+                if self.drops_dead_children && plan.has_unsolvable_threat_since(first_new) {
+                    plan.undo();
+                    continue;
+                }
                 let g = plan.instances().len() as u64;
                 let h = plan.heuristic();
                 plan.undo();
@@ -670,6 +679,16 @@ struct Member {
     /// those in few nodes; several slices for the front-to-back search of an
     /// entirely hierarchical problem's portfolio (see [`members`]).
     turn: Option<u64>,
+    /// A child whose new assertions leave a threat that no separation can
+    /// resolve ([`PartialPlan::has_unsolvable_threat_since`]) is not
+    /// generated. For the front-to-back search, which expands every child
+    /// it ranks first: on turnandopen_ipc8-hier p00, 1 278 of its 2 439
+    /// nodes were such children, a goal linked to a change that a later
+    /// change of the same state variable must follow (1 146 nodes with the
+    /// check, 2.5 s instead of 4.0). Not for the other dives, whose dead
+    /// children are few: the bounded dive of blocks_ipc2-full-hier p05-1
+    /// took 2.5 times as long per node with it.
+    drops_dead_children: bool,
 }
 
 impl Member {
@@ -681,6 +700,7 @@ impl Member {
             bounded: false,
             weight: None,
             turn: None,
+            drops_dead_children: false,
         }
     }
 
@@ -713,18 +733,21 @@ impl Member {
     /// refinements may support them ([`FlawOrder::goals_commit`], by
     /// arguments).
     fn front_to_back() -> Member {
-        Member::new(
-            Strategy::DepthFirst,
-            Ranking::OpenFlaws,
-            FlawOrder {
-                goals_commit: true,
-                earliest_first: true,
-                defer_threats: false,
-                goals_wait: false,
-                goals_wait_by_arguments: true,
-                ..FlawOrder::DEFAULT
-            },
-        )
+        Member {
+            drops_dead_children: true,
+            ..Member::new(
+                Strategy::DepthFirst,
+                Ranking::OpenFlaws,
+                FlawOrder {
+                    goals_commit: true,
+                    earliest_first: true,
+                    defer_threats: false,
+                    goals_wait: false,
+                    goals_wait_by_arguments: true,
+                    ..FlawOrder::DEFAULT
+                },
+            )
+        }
     }
 
     /// The same search with open goals ranked by abstraction
@@ -1348,6 +1371,45 @@ action visit() {
             }
         }
         None
+    }
+
+    /// The first step's children: how many the root's flaw gave.
+    fn children_of_root(model: &Model, member: Member) -> u64 {
+        let config = PlannerConfig::default();
+        let prep = Rc::new(Prepared::new(model).expect("supported"));
+        let mut search = Search::new(&prep, &config, member)
+            .expect("supported")
+            .expect("consistent");
+        let mut stats = SearchStats::default();
+        let (mut flaws, mut depth) = (0, 0);
+        assert!(matches!(
+            search.step(&mut stats, &mut flaws, &mut depth),
+            Step::Open
+        ));
+        stats.nodes_generated
+    }
+
+    /// `[20] x == b` may be linked to the initial `x := b` or to `[12] x :=
+    /// b`; the first leaves `[10] x := c` inside the link's persistence, a
+    /// threat that no separation resolves. The front-to-back search does not
+    /// generate that child; without [`Member::drops_dead_children`] it does.
+    #[test]
+    fn the_front_to_back_search_generates_no_child_with_an_unsolvable_threat() {
+        let m = model(
+            "
+            fluent boolean x;
+            [start] x := true;
+            [10] x := false;
+            [12] x := true;
+            [20] x == true;
+            ",
+        );
+        assert_eq!(children_of_root(&m, Member::front_to_back()), 1);
+        let keeping = Member {
+            drops_dead_children: false,
+            ..Member::front_to_back()
+        };
+        assert_eq!(children_of_root(&m, keeping), 2);
     }
 
     /// docks-flat.2: h_add at weight 1 alone solves it in 557 nodes with

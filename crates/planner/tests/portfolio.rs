@@ -120,8 +120,8 @@ fn best_first_and_portfolio(
 #[test]
 fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
     // hiking_ipc8-hier p1-2-8: the portfolio, whose fourth search selects
-    // open goals before tasks, solves it in 2 876 nodes (2 835 in session
-    // 21; 7 866 in session 20, before unification tests and revisions
+    // open goals before tasks, solves it in 2 510 nodes (2 876 in session
+    // 22, 2 835 in session 21; 7 866 in session 20, before unification tests and revisions
     // counted as work; 23 594 in session
     // 19, 80 088 in session 18, when the third search was the usual-order dive and not the
     // front-to-back one of an entirely hierarchical problem); no search in
@@ -139,7 +139,7 @@ fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
 fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() {
     // satellite_ipc8-hier p02: the portfolio, whose fifth search is a
     // bounded dive with goals first, not waiting for tasks, solves it in
-    // 3 785 nodes (11 514 in session 20, 17 025 in session 19, 18 797 in session 18). With a best-first search in its place the portfolio did
+    // 3 804 nodes (3 785 in session 22, 11 514 in session 20, 17 025 in session 19, 18 797 in session 18). With a best-first search in its place the portfolio did
     // not in 20 s (144 572 nodes). Alone, in 10 s, neither that search as
     // an unbounded dive (117 847 nodes) nor an unbounded goals-first dive
     // whose goals wait (11 248 nodes, depth 1 590) solved it (measured in
@@ -156,8 +156,8 @@ fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() 
 fn the_portfolio_of_a_task_network_gives_its_exact_counts_search_full_turns() {
     // docks-hier hier.2: of the portfolio's searches only the one that
     // counts resolvers exactly solves it in 60 s, alone in 4 640 nodes. The
-    // portfolio solves it in 79 695 nodes with that search on full turns
-    // (session 22; 69 306 in session 21, the front-to-back search on four
+    // portfolio solves it in 74 762 nodes with that search on full turns
+    // (session 23; 79 695 in session 22, 69 306 in session 21, the front-to-back search on four
     // slices; 58 853 in session 20 on two, 48 914 in session 19; 46 732 in
     // session 18), in 138 242 on quarter turns in session 18 (measured in
     // release).
@@ -173,7 +173,7 @@ fn the_portfolio_of_a_task_network_gives_its_exact_counts_search_full_turns() {
 fn the_portfolio_of_a_task_network_ranks_goals_with_tasks_by_time_in_one_search() {
     // tms-hier p05: the portfolio, whose second search ranks open goals
     // with the unrefined tasks by the earliest time each is needed, solves
-    // it in 14 190 nodes (10 278 in session 20, 6 877 in session 19; that
+    // it in 14 494 nodes (14 190 in session 22, 10 278 in session 20, 6 877 in session 19; that
     // search alone in 1 288); best-first in the usual flaw order, h_add and
     // open flaws interleaved, does not within 20 000, nor either alone
     // within 8 000 (measured in release).
