@@ -425,7 +425,8 @@ struct FlawOrder {
     /// 60 s on p05-0. Goals first: p04-0, p04-1, p04-2 in 1 933, 16 623 and
     /// 6 516 nodes, docks-full-hier p0 in 428 nodes instead of 5 541,
     /// hiking p03 in 1 033 instead of 3 805, turnandopen_ipc8-hier p00 in
-    /// 2 439 instead of 2 584 (release, `--strategy front-to-back`).
+    /// 2 439 instead of 2 584 (release, `--strategy front-to-back`, session
+    /// 22, before [`Member::drops_dead_children`]).
     earliest_first: bool,
 }
 
@@ -1354,13 +1355,17 @@ action visit() {
         assert_eq!(one[1], other[1]);
     }
 
+    /// The search `member` alone, from `model`'s φ0.
+    fn alone(model: &Model, member: Member) -> Search<'_> {
+        let prep = Rc::new(Prepared::new(model).expect("supported"));
+        Search::new(&prep, &PlannerConfig::default(), member)
+            .expect("supported")
+            .expect("consistent")
+    }
+
     /// The nodes `member` alone expands to solve `model`, within `budget`.
     fn nodes_alone(model: &Model, member: Member, budget: u64) -> Option<u64> {
-        let config = PlannerConfig::default();
-        let prep = Rc::new(Prepared::new(model).expect("supported"));
-        let mut search = Search::new(&prep, &config, member)
-            .expect("supported")
-            .expect("consistent");
+        let mut search = alone(model, member);
         let mut stats = SearchStats::default();
         let (mut flaws, mut depth) = (0, 0);
         while stats.nodes_expanded < budget {
@@ -1375,11 +1380,7 @@ action visit() {
 
     /// The first step's children: how many the root's flaw gave.
     fn children_of_root(model: &Model, member: Member) -> u64 {
-        let config = PlannerConfig::default();
-        let prep = Rc::new(Prepared::new(model).expect("supported"));
-        let mut search = Search::new(&prep, &config, member)
-            .expect("supported")
-            .expect("consistent");
+        let mut search = alone(model, member);
         let mut stats = SearchStats::default();
         let (mut flaws, mut depth) = (0, 0);
         assert!(matches!(
@@ -1389,9 +1390,9 @@ action visit() {
         stats.nodes_generated
     }
 
-    /// `[20] x == b` may be linked to the initial `x := b` or to `[12] x :=
-    /// b`; the first leaves `[10] x := c` inside the link's persistence, a
-    /// threat that no separation resolves. The front-to-back search does not
+    /// `[20] x == true` may be linked to the initial `x := true` or to
+    /// `[12] x := true`; the first leaves `[10] x := false` inside the
+    /// link's persistence, a threat that no separation resolves. The front-to-back search does not
     /// generate that child; without [`Member::drops_dead_children`] it does.
     #[test]
     fn the_front_to_back_search_generates_no_child_with_an_unsolvable_threat() {
@@ -1595,10 +1596,10 @@ action unload() {
 
     /// Blocks full-hier p04-0 (entirely hierarchical): refining front to
     /// back with goals before the tasks that may start with them, the
-    /// search solves it alone in 1 933 nodes (0.08 s in release); with
-    /// tasks first it does not within this budget (session 21's build: not
-    /// in 20 s, 6 867 nodes), refining `uncover(onA)` before linking
-    /// `[start] on(onA) == a`.
+    /// search solves it alone in 1 925 nodes (1 933 in session 22; 0.1 s
+    /// in release); with tasks first it does not within this budget
+    /// (session 21's build: not in 20 s, 6 867 nodes), refining
+    /// `uncover(onA)` before linking `[start] on(onA) == a`.
     #[test]
     fn the_front_to_back_search_solves_blocks_full_hier_p04_0() {
         let m = crate::flaws::tests::corpus_model(
