@@ -1392,8 +1392,9 @@ action visit() {
 
     /// `[20] x == true` may be linked to the initial `x := true` or to
     /// `[12] x := true`; the first leaves `[10] x := false` inside the
-    /// link's persistence, a threat that no separation resolves. The front-to-back search does not
-    /// generate that child; without [`Member::drops_dead_children`] it does.
+    /// link's persistence, a threat that no separation resolves. The
+    /// front-to-back search does not generate that child; without
+    /// [`Member::drops_dead_children`] it does.
     #[test]
     fn the_front_to_back_search_generates_no_child_with_an_unsolvable_threat() {
         let m = model(

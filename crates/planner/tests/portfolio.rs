@@ -121,8 +121,8 @@ fn best_first_and_portfolio(
 fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
     // hiking_ipc8-hier p1-2-8: the portfolio, whose fourth search selects
     // open goals before tasks, solves it in 2 510 nodes (2 876 in session
-    // 22, 2 835 in session 21; 7 866 in session 20, before unification tests and revisions
-    // counted as work; 23 594 in session
+    // 22, 2 835 in session 21; 7 866 in session 20, before unification
+    // tests and revisions counted as work; 23 594 in session
     // 19, 80 088 in session 18, when the third search was the usual-order dive and not the
     // front-to-back one of an entirely hierarchical problem); no search in
     // the usual flaw order (h_add or open-flaws best-first or dive) does
@@ -139,8 +139,9 @@ fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
 fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() {
     // satellite_ipc8-hier p02: the portfolio, whose fifth search is a
     // bounded dive with goals first, not waiting for tasks, solves it in
-    // 3 804 nodes (3 785 in session 22, 11 514 in session 20, 17 025 in session 19, 18 797 in session 18). With a best-first search in its place the portfolio did
-    // not in 20 s (144 572 nodes). Alone, in 10 s, neither that search as
+    // 3 804 nodes (3 785 in session 22, 11 514 in session 20, 17 025 in
+    // session 19, 18 797 in session 18). With a best-first search in its
+    // place the portfolio did not in 20 s (144 572 nodes). Alone, in 10 s, neither that search as
     // an unbounded dive (117 847 nodes) nor an unbounded goals-first dive
     // whose goals wait (11 248 nodes, depth 1 590) solved it (measured in
     // release).
