@@ -683,12 +683,13 @@ struct Member {
     /// A child whose new assertions leave a threat that no separation can
     /// resolve ([`PartialPlan::has_unsolvable_threat_since`]) is not
     /// generated. For the front-to-back search, which expands every child
-    /// it ranks first: on turnandopen_ipc8-hier p00, 1 278 of its 2 439
-    /// nodes were such children, a goal linked to a change that a later
-    /// change of the same state variable must follow (1 146 nodes with the
-    /// check, 2.5 s instead of 4.0). Not for the other dives, whose dead
-    /// children are few: the bounded dive of blocks_ipc2-full-hier p05-1
-    /// took 2.5 times as long per node with it.
+    /// it ranks first: on turnandopen_ipc8-hier p00, 1 293 of its 2 439
+    /// nodes were such children, 1 278 of them a goal linked to a change
+    /// that a later change of the same state variable must follow (1 146
+    /// nodes with the check, 2.5 s instead of 4.0). Not for the other
+    /// dives: with it the bounded dive of blocks_ipc2-full-hier p05-1 took
+    /// 2.5 times as long per node, and the portfolio did not solve that
+    /// problem in 70 s (45.6 s without).
     drops_dead_children: bool,
 }
 

@@ -141,8 +141,8 @@ fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() 
     // bounded dive with goals first, not waiting for tasks, solves it in
     // 3 804 nodes (3 785 in session 22, 11 514 in session 20, 17 025 in
     // session 19, 18 797 in session 18). With a best-first search in its
-    // place the portfolio did not in 20 s (144 572 nodes). Alone, in 10 s, neither that search as
-    // an unbounded dive (117 847 nodes) nor an unbounded goals-first dive
+    // place the portfolio did not in 20 s (144 572 nodes). Alone, in 10
+    // s, neither that search as an unbounded dive (117 847 nodes) nor an unbounded goals-first dive
     // whose goals wait (11 248 nodes, depth 1 590) solved it (measured in
     // release).
     assert!(portfolio_solves(
@@ -158,8 +158,8 @@ fn the_portfolio_of_a_task_network_gives_its_exact_counts_search_full_turns() {
     // docks-hier hier.2: of the portfolio's searches only the one that
     // counts resolvers exactly solves it in 60 s, alone in 4 640 nodes. The
     // portfolio solves it in 74 762 nodes with that search on full turns
-    // (session 23; 79 695 in session 22, 69 306 in session 21, the front-to-back search on four
-    // slices; 58 853 in session 20 on two, 48 914 in session 19; 46 732 in
+    // (session 23; 79 695 in session 22, 69 306 in session 21, the
+    // front-to-back search on four slices; 58 853 in session 20 on two, 48 914 in session 19; 46 732 in
     // session 18), in 138 242 on quarter turns in session 18 (measured in
     // release).
     assert!(portfolio_solves(
