@@ -104,6 +104,12 @@ pub(crate) fn template_network(
     ch: &Chronicle,
     duration: &Constraint,
 ) -> Option<stnu::MinimalNetwork> {
+    template_graph(ch, duration).floyd_warshall().ok()
+}
+
+/// The distance graph of [`template_network`]'s constraints, on the
+/// template's timepoints (`stnu::Timepoint::new(t.index())`).
+pub(crate) fn template_graph(ch: &Chronicle, duration: &Constraint) -> stnu::DistanceGraph {
     let tp = |t: chronicle::TimepointId| stnu::Timepoint::new(t.index());
     let mut graph = stnu::DistanceGraph::new(ch.timepoints.len());
     let mut post = |t: &TemporalConstraint| {
@@ -136,7 +142,7 @@ pub(crate) fn template_network(
             post(&t);
         }
     }
-    graph.floyd_warshall().ok()
+    graph
 }
 
 /// For each effect of `ch` (position in `all_assertions()`), the conditions

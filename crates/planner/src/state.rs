@@ -48,6 +48,9 @@ pub(crate) struct Prepared<'m> {
     pub(crate) parents: Vec<Vec<(Template, usize)>>,
     /// Per task and state variable: see [`task_change_delays`].
     pub(crate) task_change_delays: Vec<Vec<Option<i64>>>,
+    /// Per task: a lower bound on its duration ([`task_min_durations`]),
+    /// posted on each of its instances in the plan.
+    pub(crate) task_min_durations: Vec<i64>,
     /// Per task: the tasks its refinements may (transitively) bring in,
     /// itself included.
     pub(crate) task_descendants: Vec<Vec<bool>>,
@@ -172,6 +175,70 @@ fn task_change_delays(model: &Model) -> Vec<Vec<Option<i64>>> {
     }
     delays
 }
+
+/// Per task: a lower bound on its duration, the least over its refinements
+/// (methods and primitive actions) of the least `end − start` that the
+/// template's constant temporal constraints allow ([`crate::heuristic::template_graph`])
+/// when each of its subtasks lasts at least its own bound. Computed as a
+/// fixpoint from 0 up: each round's bounds are lower bounds, since a round
+/// only adds subtask durations that the previous round proved, so the
+/// rounds may stop at [`MIN_DURATION_ROUNDS`] (a recursion that raises its
+/// bound each round has no ground refinement of bounded size). FAPE keeps
+/// such task durations in its STN as well.
+///
+/// With them the earliest times order the front-to-back search's flaws as
+/// the plan will run: on blocks_ipc2-full-hier it refines the `DoStack`
+/// tasks, which may start at 0, before the conditions of a `pickup` that
+/// two `uncover`s put at 2 at the earliest, and so no longer links the
+/// first `pickup` to the initial `handempty` before the other tasks are
+/// in. Alone (release, `--strategy front-to-back`): p05-0 in 2 582 nodes
+/// (not in 20 s before, 183 802 nodes), p04-1 in 293 (14 927), hiking p07
+/// in 2 282 (not in 20 s). Its nodes cost more (turnandopen_ipc8-hier p04:
+/// 2 172 nodes in 23.8 s against 2 469 in 17.1 s), and on docks-full-hier
+/// p0 it recurses down `navigate` without end (1 287 nodes in 20 s; 410 to
+/// the plan before), which the portfolio's other searches then solve in 4
+/// to 9 s.
+fn task_min_durations(model: &Model) -> Vec<i64> {
+    let tp = |t: chronicle::TimepointId| stnu::Timepoint::new(t.index());
+    let mut bounds = vec![0i64; model.tasks().len()];
+    for _ in 0..MIN_DURATION_ROUNDS {
+        let mut changed = false;
+        for task in task_ids(model) {
+            let least = refinements_of(model, task)
+                .filter_map(|(t, ch)| {
+                    let duration = model
+                        .action(template_action(model, t))
+                        .duration_constraint();
+                    let mut graph = crate::heuristic::template_graph(ch, &duration);
+                    for sub in &ch.tasks {
+                        let b = bounds[sub.task.index()];
+                        if b > 0 {
+                            graph.add_edge(tp(sub.end), tp(sub.start), -b);
+                        }
+                    }
+                    // An inconsistent template is never applicable.
+                    let net = graph.floyd_warshall().ok()?;
+                    Some(
+                        net.upper(tp(ch.end), tp(ch.start))
+                            .map_or(0, |d| (-d).max(0)),
+                    )
+                })
+                .min()
+                .unwrap_or(0);
+            if least > bounds[task.index()] {
+                bounds[task.index()] = least;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    bounds
+}
+
+/// The most rounds of [`task_min_durations`]' fixpoint.
+const MIN_DURATION_ROUNDS: usize = 32;
 
 /// Per state variable, its level in the model's abstraction hierarchy, 0
 /// the most abstract: Knoblock's ordered-monotonicity hierarchy ("Automatically
@@ -409,6 +476,7 @@ impl<'m> Prepared<'m> {
             }
         }
         let task_change_delays = task_change_delays(model);
+        let task_min_durations = task_min_durations(model);
         let mut parents = vec![Vec::new(); model.tasks().len()];
         for task in task_ids(model) {
             for (t, ch) in refinements_of(model, task) {
@@ -440,6 +508,7 @@ impl<'m> Prepared<'m> {
             producers,
             parents,
             task_change_delays,
+            task_min_durations,
             task_descendants,
             freely_motivated,
             reach,
@@ -1201,6 +1270,13 @@ impl<'m> PartialPlan<'m> {
             self.add_constraint(c)?;
         }
         for t in imported.tasks {
+            // Whatever refines the task lasts at least this long: its start
+            // and end are the refinement's.
+            let least = self.prep.task_min_durations[t.task.index()];
+            if least > 0 {
+                let (s, e) = (self.stn_of[t.start.index()], self.stn_of[t.end.index()]);
+                self.add_stn(s, e, Some(least), None, false)?;
+            }
             self.tasks.push(PlanTask {
                 task: t,
                 owner,
@@ -1562,4 +1638,55 @@ pub(crate) struct Imported {
     supported: Vec<TemporalAssertion>,
     assertions: Vec<TemporalAssertion>,
     constraints: Vec<Constraint>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flaws::tests::model;
+
+    /// `tour` takes one `go` or two, `walk` one `go` or a `go` and a `walk`
+    /// (a recursion with a base case), `twice` a `tour` then a `walk`, and
+    /// `spin` a `go` then a `spin` (a recursion without one).
+    const TOURS: &str = "
+        type Loc;
+        instance Loc a, b, c;
+        fluent Loc at;
+        action go(Loc x, Loc y) { motivated; duration := 10; [all] at == x :-> y; };
+        action tour(Loc y) {
+          motivated;
+          :decomposition { constant Loc x; [all] go(x, y); };
+          :decomposition { constant Loc x; constant Loc w; [all] ordered(go(x, w), go(w, y)); };
+        };
+        action walk(Loc y) {
+          motivated;
+          :decomposition { constant Loc x; [all] go(x, y); };
+          :decomposition { constant Loc x; constant Loc w; [all] ordered(go(x, w), walk(y)); };
+        };
+        action twice(Loc y) { motivated; :decomposition { [all] ordered(tour(y), walk(y)); }; };
+        action spin() { motivated; :decomposition { [all] ordered(go(a, b), spin()); }; };
+        [start] at := a;
+        [all] contains twice(c);
+    ";
+
+    #[test]
+    fn a_task_lasts_at_least_its_shortest_refinement() {
+        let m = model(TOURS);
+        let prep = Prepared::new(&m).expect("prepared");
+        let least =
+            |name: &str| prep.task_min_durations[m.task_by_name(name).expect("a task").index()];
+        assert_eq!(least("go"), 10);
+        assert_eq!(least("tour"), 10);
+        assert_eq!(least("walk"), 10);
+        assert_eq!(least("twice"), 20);
+        // Without a base case the bound grows by a `go` each round until
+        // the rounds stop (each is a lower bound).
+        assert_eq!(least("spin"), 10 * MIN_DURATION_ROUNDS as i64);
+        // φ0's unrefined `twice(c)` ends 20 after the start at the earliest.
+        let plan = PartialPlan::new(&m, Controllability::Dynamic)
+            .expect("supported")
+            .expect("consistent");
+        let end = plan.tasks()[0].task.end;
+        assert_eq!(plan.window(Time::at(end)).0, Some(20));
+    }
 }
