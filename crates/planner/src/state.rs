@@ -181,10 +181,12 @@ fn task_change_delays(model: &Model) -> Vec<Vec<Option<i64>>> {
 /// template's constant temporal constraints allow ([`crate::heuristic::template_graph`])
 /// when each of its subtasks lasts at least its own bound. Computed as a
 /// fixpoint from 0 up: each round's bounds are lower bounds, since a round
-/// only adds subtask durations that the previous round proved, so the
-/// rounds may stop at [`MIN_DURATION_ROUNDS`] (a recursion that raises its
-/// bound each round has no ground refinement of bounded size). FAPE keeps
-/// such task durations in its STN as well.
+/// only uses subtask bounds already proved, so the rounds may stop at
+/// [`MIN_DURATION_ROUNDS`] (a recursion without a base case raises its
+/// bound every round; one whose base case is long, a step at a time) with
+/// bounds that still hold. FAPE's ANML reader also gives each subtask a
+/// least duration (computed in the order actions are declared, 1 for a
+/// task not yet declared).
 ///
 /// With them the earliest times order the front-to-back search's flaws as
 /// the plan will run: on blocks_ipc2-full-hier it refines the `DoStack`
