@@ -143,7 +143,7 @@ impl PartialPlan<'_> {
         // supporter may come from that task's refinement. Unless goals wait,
         // no task is looked at. Waiting by arguments, a task counts only if
         // some ground refinement of it may change the assertion's ground
-        // state variable (`changed_key`, `task_change_set`, each task's set
+        // state variable (`changed_keys`, `task_change_set`, each task's set
         // built once per listing and only when a goal asks; `None`: the
         // analysis does not say).
         let open_tasks: Vec<usize> = if self.goals_wait {
@@ -799,7 +799,7 @@ impl PartialPlan<'_> {
     /// Those of the unrefined tasks `candidates` some refinement of which
     /// may change the state variable of goal `a` early enough to support it
     /// (when goals wait by arguments: its ground state variable, and with
-    /// `by_value` the value `a` needs, see [`PartialPlan::changed_key`]), at
+    /// `by_value` the value `a` needs, see [`PartialPlan::changed_keys`]), at
     /// most `limit`: the tasks it waits for, or (`by_value`) may be
     /// committed to.
     /// `sets` keeps each task's ground change set
@@ -813,9 +813,12 @@ impl PartialPlan<'_> {
         sets: &mut TaskChangeSets,
         by_value: bool,
     ) -> Vec<usize> {
+        if candidates.is_empty() {
+            return Vec::new();
+        }
         let (sv, needed_at) = (self.symbol(a).index(), self.assertions[a].assertion.start);
-        let key = if self.goals_wait_by_arguments {
-            self.changed_key(a, by_value)
+        let keys = if self.goals_wait_by_arguments {
+            self.changed_keys(a, by_value)
         } else {
             None
         };
@@ -826,13 +829,18 @@ impl PartialPlan<'_> {
             }
             let t = &self.tasks[k];
             let (start, symbol) = (t.task.start, t.task.task.index());
-            let may_change = match key {
-                Some(Some(bit)) => sets
-                    .entry(k)
-                    .or_insert_with(|| self.task_change_set(k))
-                    .as_ref()
-                    .is_none_or(|set| set[bit / 64] & (1 << (bit % 64)) != 0),
-                Some(None) => false,
+            let may_change = match &keys {
+                Some(keys) => {
+                    !keys.is_empty()
+                        && sets
+                            .entry(k)
+                            .or_insert_with(|| self.task_change_set(k))
+                            .as_ref()
+                            .is_none_or(|set| {
+                                keys.iter()
+                                    .any(|&bit| set[bit / 64] & (1 << (bit % 64)) != 0)
+                            })
+                }
                 None => true,
             };
             if may_change
@@ -962,6 +970,34 @@ pub(crate) mod tests {
         [0, 10] trip(b);
         [20] at == b;
     ";
+
+    /// A subtask that its method does not place after the task's start
+    /// (`s : go(x, y);` alone) may change `at` at any time: the delay from
+    /// `trip`'s start to its change of `at` has no lower bound, and adding
+    /// `go`'s duration of 10 to it still gives none, so the commitment adds
+    /// no ordering and applies (it failed when such a sum counted as a
+    /// bound: docks-hier hier.1 was proved unsolvable so).
+    #[test]
+    fn a_commitment_to_a_task_whose_change_delay_is_unbounded_applies() {
+        let m = model(&TRIP.replace("[all] go(x, y);", "s : go(x, y);"));
+        let mut plan = PartialPlan::new(&m, Controllability::Dynamic)
+            .expect("supported")
+            .expect("consistent");
+        plan.set_goals_wait(false);
+        plan.set_goals_commit(true);
+        let goal = (0..plan.assertions().len())
+            .find(|&a| plan.assertions()[a].needs_support)
+            .expect("the goal");
+        let commit = Resolver::CommitToTask {
+            task: 0,
+            supported: goal,
+        };
+        assert_eq!(
+            plan.resolvers(&Flaw::UnsupportedAssertion(goal)),
+            vec![commit.clone()]
+        );
+        assert!(plan.apply(&commit));
+    }
 
     /// With goals that commit, the goal `at == b` is not linked to a new
     /// action (`go` is motivated) but committed to the task that may bring

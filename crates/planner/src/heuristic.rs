@@ -219,6 +219,37 @@ pub(crate) struct TaskChanges {
 /// state variables, and the values their changes give): 32 MiB.
 const MAX_CHANGE_BITS: usize = 1 << 28;
 
+/// The most groundings (ground state variables, times the values needed
+/// when by value) by which [`PartialPlan::changed_keys`] looks a goal up.
+const MAX_CHANGE_KEYS: usize = 64;
+
+/// Calls `f` with each tuple that takes one value of each of `choices`.
+fn for_each_combination(choices: &[Vec<u32>], mut f: impl FnMut(&[u32])) {
+    if choices.iter().any(Vec::is_empty) {
+        return;
+    }
+    let mut at = vec![0; choices.len()];
+    let mut combo: Vec<u32> = choices.iter().map(|c| c[0]).collect();
+    loop {
+        f(&combo);
+        // The next tuple, last position fastest.
+        let mut i = choices.len();
+        loop {
+            if i == 0 {
+                return;
+            }
+            i -= 1;
+            at[i] += 1;
+            if at[i] < choices[i].len() {
+                combo[i] = choices[i][at[i]];
+                break;
+            }
+            at[i] = 0;
+            combo[i] = choices[i][0];
+        }
+    }
+}
+
 /// A ground state variable: its symbol and its arguments' values.
 type GroundStateVariable = (usize, Vec<u32>);
 
@@ -809,34 +840,53 @@ impl Reachability {
 }
 
 impl PartialPlan<'_> {
-    /// The index among the keys of [`TaskChanges`] of the change that may
-    /// support assertion `a`: with `by_value` (a goal being committed to a
-    /// task), its ground state variable given the value `a` needs, if that
-    /// value is bound; else its ground state variable. (Goals that wait
-    /// wait for any change of it: waiting by value too, handover-hier.4
-    /// took 24.9 s in the portfolio instead of 2.4, 138 951 nodes instead
-    /// of 18 612.) `Some(None)` when no ground task makes such a change,
-    /// `None` when the analysis does not say (capped, or an argument
-    /// unbound).
-    pub(crate) fn changed_key(&self, a: usize, by_value: bool) -> Option<Option<usize>> {
+    /// The indices among the keys of [`TaskChanges`] of the changes that
+    /// may support assertion `a`: one per ground state variable its
+    /// arguments may still name (each unbound argument taking each value of
+    /// its domain) and, with `by_value` (a goal being committed to a task),
+    /// per value it may still need. (Goals that wait wait for any change of
+    /// their state variable: waiting by value too, handover-hier.4 took
+    /// 24.9 s in the portfolio instead of 2.4, 138 951 nodes instead of
+    /// 18 612.) Empty when no ground task makes such a change; `None` when
+    /// the analysis does not say (capped, or more than
+    /// [`MAX_CHANGE_KEYS`] groundings). By value, a goal with too many
+    /// groundings is looked up by its state variables only.
+    pub(crate) fn changed_keys(&self, a: usize, by_value: bool) -> Option<Vec<usize>> {
         let changes = self.prep.reach.as_ref()?.changes.as_ref()?;
         let alpha = &self.assertions[a].assertion;
-        let sv = &alpha.state_variable;
-        let args = sv
-            .args
-            .iter()
-            .map(|&x| self.bound_value(x))
-            .collect::<Option<Vec<u32>>>()?;
-        let symbol = sv.state_variable.index();
-        let value = alpha
-            .start_value()
-            .filter(|_| by_value)
-            .and_then(|v| self.bound_value(v));
-        let key = match value {
-            Some(v) => ChangeKey::Value((symbol, args, v)),
-            None => ChangeKey::Variable((symbol, args)),
+        let symbol = alpha.state_variable.state_variable.index();
+        let args = &alpha.state_variable.args;
+        let value = alpha.start_value().filter(|_| by_value);
+        // The number of groundings of the arguments and `extra`, if within
+        // the cap.
+        let groundings = |extra: Option<Term>| {
+            args.iter()
+                .copied()
+                .chain(extra)
+                .try_fold(1usize, |n, t| n.checked_mul(self.value_count(t)))
+                .filter(|&n| n <= MAX_CHANGE_KEYS)
         };
-        Some(changes.keys.get(&key).copied())
+        let mut keys = Vec::new();
+        if let Some(v) = value
+            && groundings(Some(v)).is_some()
+        {
+            let mut choices: Vec<Vec<u32>> = args.iter().map(|&x| self.values_of(x)).collect();
+            choices.push(self.values_of(v));
+            for_each_combination(&choices, |combo| {
+                if let Some((v, args)) = combo.split_last() {
+                    let key = ChangeKey::Value((symbol, args.to_vec(), *v));
+                    keys.extend(changes.keys.get(&key));
+                }
+            });
+            return Some(keys);
+        }
+        groundings(None)?;
+        let choices: Vec<Vec<u32>> = args.iter().map(|&x| self.values_of(x)).collect();
+        for_each_combination(&choices, |combo| {
+            let key = ChangeKey::Variable((symbol, combo.to_vec()));
+            keys.extend(changes.keys.get(&key));
+        });
+        Some(keys)
     }
 
     /// The ground state variables (a bit set over those of [`TaskChanges`])
@@ -882,6 +932,22 @@ impl PartialPlan<'_> {
         match a {
             Arg::Val(y) => x == y,
             Arg::Var(v) => self.bindings.domain(v).contains(x),
+        }
+    }
+
+    /// How many values `t` may still take.
+    fn value_count(&self, t: Term) -> usize {
+        match self.arg(t) {
+            Arg::Val(_) => 1,
+            Arg::Var(v) => self.bindings.domain(v).len(),
+        }
+    }
+
+    /// The values `t` may still take.
+    fn values_of(&self, t: Term) -> Vec<u32> {
+        match self.arg(t) {
+            Arg::Val(x) => vec![x],
+            Arg::Var(v) => self.bindings.domain(v).iter().collect(),
         }
     }
 
@@ -1107,6 +1173,35 @@ mod tests {
         assert!(listed(hop, "r2.at", true));
     }
 
+    /// Whether, committing goals by arguments, the first goal of φ0 (goals
+    /// do not wait) has a commitment to a task among its resolvers.
+    fn committable(problem: &str) -> bool {
+        with_phi0(problem, |plan| {
+            plan.set_goals_wait(false);
+            plan.set_goals_wait_by_arguments(true);
+            plan.set_goals_commit(true);
+            let flaws = plan.flaws();
+            let goal = flaws
+                .iter()
+                .find(|f| matches!(f, crate::Flaw::UnsupportedAssertion(_)))
+                .expect("the goal, listed");
+            plan.resolvers(goal)
+                .iter()
+                .any(|r| matches!(r, crate::Resolver::CommitToTask { .. }))
+        })
+    }
+
+    /// Whether no goal of φ0 is listed: each waits for a task.
+    fn goals_wait_by_arguments(problem: &str) -> bool {
+        with_phi0(problem, |plan| {
+            plan.set_goals_wait_by_arguments(true);
+            !plan
+                .flaws()
+                .iter()
+                .any(|f| matches!(f, crate::Flaw::UnsupportedAssertion(_)))
+        })
+    }
+
     /// Committing goals by arguments, a goal whose value is known is
     /// committed only to a task that may give its state variable that
     /// value: `move(r1, b)` brings `r1.at` to `b` and never to `a`, so
@@ -1116,31 +1211,32 @@ mod tests {
     #[test]
     fn a_goal_is_committed_by_arguments_only_to_a_task_that_may_give_its_value() {
         let problem = |goal: &str| format!("{ROBOTS} [0, 100] move(r1, b); [50] {goal};");
-        let committable = |goal: &str| {
-            with_phi0(&problem(goal), |plan| {
-                plan.set_goals_wait(false);
-                plan.set_goals_wait_by_arguments(true);
-                plan.set_goals_commit(true);
-                let flaws = plan.flaws();
-                let goal = flaws
-                    .iter()
-                    .find(|f| matches!(f, crate::Flaw::UnsupportedAssertion(_)))
-                    .expect("the goal, listed");
-                plan.resolvers(goal)
-                    .iter()
-                    .any(|r| matches!(r, crate::Resolver::CommitToTask { .. }))
-            })
+        assert!(!committable(&problem("r1.at == a")));
+        assert!(committable(&problem("r1.at == b")));
+        assert!(goals_wait_by_arguments(&problem("r1.at == a")));
+    }
+
+    /// A goal whose arguments are not bound yet is looked up by each ground
+    /// state variable they may still name: `z.at == b`, `z` either robot,
+    /// may be committed to `move(r1, b)` but not to `move(r1, a)`, which
+    /// never gives `b` (before, a goal with an unbound argument could be
+    /// committed to any task changing `at`: docks-full-hier committed a
+    /// robot's `loc == d1` to `navigate`, which only reaches waypoints, and
+    /// recursed down it without end). With `z != r1` the goal names
+    /// `r2.at` only, which no refinement of `move(r1, b)` changes: it no
+    /// longer waits for it.
+    #[test]
+    fn a_goal_with_unbound_arguments_is_looked_up_by_each_grounding() {
+        let problem = |task: &str, constraint: &str| {
+            format!("{ROBOTS} constant Bot z; {constraint} [0, 100] {task}; [50] z.at == b;")
         };
-        assert!(!committable("r1.at == a"));
-        assert!(committable("r1.at == b"));
-        let waits = with_phi0(&problem("r1.at == a"), |plan| {
-            plan.set_goals_wait_by_arguments(true);
-            !plan
-                .flaws()
-                .iter()
-                .any(|f| matches!(f, crate::Flaw::UnsupportedAssertion(_)))
-        });
-        assert!(waits);
+        assert!(committable(&problem("move(r1, b)", "")));
+        assert!(!committable(&problem("move(r1, a)", "")));
+        assert!(goals_wait_by_arguments(&problem("move(r1, b)", "")));
+        assert!(!goals_wait_by_arguments(&problem(
+            "move(r1, b)",
+            "z != r1;"
+        )));
     }
 
     /// Ground task costs are the least fixpoint: `go(x, y)` costs one plus

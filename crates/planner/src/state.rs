@@ -99,15 +99,25 @@ fn task_ids(model: &Model) -> impl Iterator<Item = TaskId> + '_ {
 /// A delay too negative to matter: "no lower bound".
 pub(crate) const UNBOUNDED_DELAY: i64 = i64::MIN / 4;
 
+/// `lead + delay`, unbounded when either is (an unbounded delay plus a
+/// finite one is no bound either).
+fn delay_after(lead: i64, delay: i64) -> i64 {
+    if lead <= UNBOUNDED_DELAY || delay <= UNBOUNDED_DELAY {
+        UNBOUNDED_DELAY
+    } else {
+        lead.saturating_add(delay).max(UNBOUNDED_DELAY)
+    }
+}
+
 /// Per task and state variable: a lower bound on the delay from the task's
 /// start to the earliest instant at which a change on the state variable
 /// brought in by its refinements (methods, primitive actions, their
 /// subtasks, recursively) makes its new value available; `None` when no
 /// refinement changes it. The bounds come from each template's constant
-/// temporal constraints ([`crate::heuristic::template_network`]); a template
-/// whose constraints are inconsistent is never applicable and counts for
-/// nothing.
-fn task_change_delays(model: &Model) -> Vec<Vec<Option<i64>>> {
+/// temporal constraints, each subtask lasting at least its least duration
+/// ([`refinement_graph`], [`task_min_durations`]); a template whose
+/// constraints are inconsistent is never applicable and counts for nothing.
+fn task_change_delays(model: &Model, min_durations: &[i64]) -> Vec<Vec<Option<i64>>> {
     let nsv = model.state_variables().len();
     let ntasks = model.tasks().len();
     // Per task, per refinement: the least delay of each state variable's
@@ -117,10 +127,9 @@ fn task_change_delays(model: &Model) -> Vec<Vec<Option<i64>>> {
         .map(|task| {
             refinements_of(model, task)
                 .filter_map(|(t, ch)| {
-                    let duration = model
-                        .action(template_action(model, t))
-                        .duration_constraint();
-                    let net = crate::heuristic::template_network(ch, &duration)?;
+                    let net = refinement_graph(model, t, ch, min_durations)
+                        .floyd_warshall()
+                        .ok()?;
                     let tp = |t: chronicle::TimepointId| stnu::Timepoint::new(t.index());
                     // The least `x − start`: minus the greatest `start − x`.
                     let least = |x: chronicle::TimepointId| {
@@ -130,7 +139,7 @@ fn task_change_delays(model: &Model) -> Vec<Vec<Option<i64>>> {
                     let mut own = vec![None; nsv];
                     for a in ch.all_assertions().filter(|a| a.is_change()) {
                         let sv = a.state_variable.state_variable.index();
-                        let d = least(a.end.timepoint).saturating_add(a.end.offset);
+                        let d = delay_after(least(a.end.timepoint), a.end.offset);
                         own[sv] = Some(own[sv].map_or(d, |o: i64| o.min(d)));
                     }
                     let subs = ch
@@ -156,7 +165,7 @@ fn task_change_delays(model: &Model) -> Vec<Vec<Option<i64>>> {
                     let mut best = own[sv];
                     for &(sub, lead) in subs {
                         if let Some(d) = delays[sub][sv] {
-                            let d = lead.saturating_add(d).max(UNBOUNDED_DELAY);
+                            let d = delay_after(lead, d);
                             best = Some(best.map_or(d, |b| b.min(d)));
                         }
                     }
@@ -197,9 +206,10 @@ fn task_change_delays(model: &Model) -> Vec<Vec<Option<i64>>> {
 /// (not in 20 s before, 183 802 nodes), p04-1 in 293 (14 927), hiking p07
 /// in 2 282 (not in 20 s). Its nodes cost more (turnandopen_ipc8-hier p04:
 /// 2 172 nodes in 23.8 s against 2 469 in 17.1 s), and on docks-full-hier
-/// p0 it recurses down `navigate` without end (1 287 nodes in 20 s; 410 to
-/// the plan before), which the portfolio's other searches then solve in 4
-/// to 9 s.
+/// p0 it recursed down `navigate` without end (1 287 nodes in 20 s; 410 to
+/// the plan before) until a goal whose robot is unbound was committed only
+/// to tasks that may give it its value ([`PartialPlan::changed_keys`]:
+/// 226 nodes).
 fn task_min_durations(model: &Model) -> Vec<i64> {
     let tp = |t: chronicle::TimepointId| stnu::Timepoint::new(t.index());
     let mut bounds = vec![0i64; model.tasks().len()];
@@ -208,18 +218,10 @@ fn task_min_durations(model: &Model) -> Vec<i64> {
         for task in task_ids(model) {
             let least = refinements_of(model, task)
                 .filter_map(|(t, ch)| {
-                    let duration = model
-                        .action(template_action(model, t))
-                        .duration_constraint();
-                    let mut graph = crate::heuristic::template_graph(ch, &duration);
-                    for sub in &ch.tasks {
-                        let b = bounds[sub.task.index()];
-                        if b > 0 {
-                            graph.add_edge(tp(sub.end), tp(sub.start), -b);
-                        }
-                    }
                     // An inconsistent template is never applicable.
-                    let net = graph.floyd_warshall().ok()?;
+                    let net = refinement_graph(model, t, ch, &bounds)
+                        .floyd_warshall()
+                        .ok()?;
                     Some(
                         net.upper(tp(ch.end), tp(ch.start))
                             .map_or(0, |d| (-d).max(0)),
@@ -237,6 +239,27 @@ fn task_min_durations(model: &Model) -> Vec<i64> {
         }
     }
     bounds
+}
+
+/// The distance graph of a refinement's constant temporal constraints
+/// ([`crate::heuristic::template_graph`]) with each of its subtasks lasting
+/// at least its bound in `min_durations` (at least 0: the plan orders every
+/// task's start before its end).
+fn refinement_graph(
+    model: &Model,
+    template: Template,
+    ch: &Chronicle,
+    min_durations: &[i64],
+) -> stnu::DistanceGraph {
+    let tp = |t: chronicle::TimepointId| stnu::Timepoint::new(t.index());
+    let duration = model
+        .action(template_action(model, template))
+        .duration_constraint();
+    let mut graph = crate::heuristic::template_graph(ch, &duration);
+    for sub in &ch.tasks {
+        graph.add_edge(tp(sub.end), tp(sub.start), -min_durations[sub.task.index()]);
+    }
+    graph
 }
 
 /// The most rounds of [`task_min_durations`]' fixpoint.
@@ -477,8 +500,8 @@ impl<'m> Prepared<'m> {
                 }
             }
         }
-        let task_change_delays = task_change_delays(model);
         let task_min_durations = task_min_durations(model);
+        let task_change_delays = task_change_delays(model, &task_min_durations);
         let mut parents = vec![Vec::new(); model.tasks().len()];
         for task in task_ids(model) {
             for (t, ch) in refinements_of(model, task) {
@@ -1667,7 +1690,11 @@ mod tests {
         };
         action twice(Loc y) { motivated; :decomposition { [all] ordered(tour(y), walk(y)); }; };
         action spin() { motivated; :decomposition { [all] ordered(go(a, b), spin()); }; };
+        fluent boolean done;
+        action mark() { motivated; duration := 1; [all] done == false :-> true; };
+        action tidy() { motivated; :decomposition { [all] ordered(tour(c), mark()); }; };
         [start] at := a;
+        [start] done := false;
         [all] contains twice(c);
     ";
 
@@ -1684,11 +1711,31 @@ mod tests {
         // Without a base case the bound grows by a `go` each round until
         // the rounds stop (each is a lower bound).
         assert_eq!(least("spin"), 10 * MIN_DURATION_ROUNDS as i64);
+        assert_eq!(least("tidy"), 11);
         // φ0's unrefined `twice(c)` ends 20 after the start at the earliest.
         let plan = PartialPlan::new(&m, Controllability::Dynamic)
             .expect("supported")
             .expect("consistent");
         let end = plan.tasks()[0].task.end;
         assert_eq!(plan.window(Time::at(end)).0, Some(20));
+    }
+
+    /// The delay from a task's start to its change of a state variable
+    /// counts the least durations of the subtasks before the change: `tidy`
+    /// changes `done` by its `mark` (1 long), which follows a `tour` (at
+    /// least 10), so 11; without the subtasks' durations, `mark` could
+    /// start at `tidy`'s start and the delay was 1.
+    #[test]
+    fn a_change_delay_counts_the_subtasks_before_the_change() {
+        let m = model(TOURS);
+        let prep = Prepared::new(&m).expect("prepared");
+        let task = |name: &str| m.task_by_name(name).expect("a task").index();
+        let Some(chronicle::Symbol::StateVariable(done)) = m.function_by_name("done") else {
+            panic!("`done` is a fluent");
+        };
+        let done = done.index();
+        assert_eq!(prep.task_change_delays[task("mark")][done], Some(1));
+        assert_eq!(prep.task_change_delays[task("tidy")][done], Some(11));
+        assert_eq!(prep.task_change_delays[task("tour")][done], None);
     }
 }
