@@ -280,6 +280,38 @@ fn a_searched_answer_is_remembered_until_a_new_edge_may_change_it() {
     assert_eq!(stn.try_within(t[0], t[2], 15, 0), Some(false));
 }
 
+/// An edge that the network already implies changes no distance and is left
+/// out of the graph the searches walk: a duplicate, a weaker parallel edge,
+/// one that a path implies. A tighter one is added; undone, the network is
+/// as before.
+#[test]
+fn an_edge_the_network_implies_is_left_out() {
+    let mut stn = Stn::new();
+    let t: Vec<Timepoint> = (0..3).map(|_| stn.add_timepoint()).collect();
+    stn.add_constraint(t[0], t[1], Interval::at_most(5))
+        .unwrap();
+    stn.add_constraint(t[1], t[2], Interval::at_most(5))
+        .unwrap();
+    let edges = |stn: &Stn| stn.distance_graph().edges.len();
+    assert_eq!(edges(&stn), 2);
+    stn.push();
+    stn.add_constraint(t[0], t[1], Interval::at_most(5))
+        .unwrap();
+    stn.add_constraint(t[0], t[1], Interval::at_most(7))
+        .unwrap();
+    stn.add_constraint(t[0], t[2], Interval::at_most(10))
+        .unwrap();
+    assert_eq!(edges(&stn), 2);
+    assert_eq!(stn.num_constraints(), 5);
+    stn.add_constraint(t[0], t[2], Interval::at_most(8))
+        .unwrap();
+    assert_eq!(edges(&stn), 3);
+    assert_eq!(stn.distance(t[0], t[2]), Some(8));
+    stn.pop();
+    assert_eq!(edges(&stn), 2);
+    assert_eq!(stn.distance(t[0], t[2]), Some(10));
+}
+
 #[test]
 fn malformed_constraints_are_errors() {
     let mut stn = Stn::new();
