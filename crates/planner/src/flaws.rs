@@ -971,16 +971,10 @@ pub(crate) mod tests {
         [20] at == b;
     ";
 
-    /// A subtask that its method does not place after the task's start
-    /// (`s : go(x, y);` alone) may change `at` at any time: the delay from
-    /// `trip`'s start to its change of `at` has no lower bound, and adding
-    /// `go`'s duration of 10 to it still gives none, so the commitment adds
-    /// no ordering and applies (it failed when such a sum counted as a
-    /// bound: docks-hier hier.1 was proved unsolvable so).
-    #[test]
-    fn a_commitment_to_a_task_whose_change_delay_is_unbounded_applies() {
-        let m = model(&TRIP.replace("[all] go(x, y);", "s : go(x, y);"));
-        let mut plan = PartialPlan::new(&m, Controllability::Dynamic)
+    /// φ0 of `m` as a plan whose goals commit to tasks and do not wait, and
+    /// its one goal.
+    fn committing(m: &chronicle::Model) -> (PartialPlan<'_>, usize) {
+        let mut plan = PartialPlan::new(m, Controllability::Dynamic)
             .expect("supported")
             .expect("consistent");
         plan.set_goals_wait(false);
@@ -988,6 +982,12 @@ pub(crate) mod tests {
         let goal = (0..plan.assertions().len())
             .find(|&a| plan.assertions()[a].needs_support)
             .expect("the goal");
+        (plan, goal)
+    }
+
+    /// Asserts that the only resolver of open goal `goal` is its commitment
+    /// to task 0 and applies it; the commitment.
+    fn commit_to_first_task(plan: &mut PartialPlan<'_>, goal: usize) -> Resolver {
         let commit = Resolver::CommitToTask {
             task: 0,
             supported: goal,
@@ -997,6 +997,20 @@ pub(crate) mod tests {
             vec![commit.clone()]
         );
         assert!(plan.apply(&commit));
+        commit
+    }
+
+    /// A subtask that its method does not place after the task's start
+    /// (`s : go(x, y);` alone) may change `at` at any time: the delay from
+    /// `trip`'s start to its change of `at` has no lower bound, and adding
+    /// `go`'s duration of 10 to it still gives none, so the commitment adds
+    /// no ordering and applies (it failed when such a sum counted as a
+    /// bound: docks-hier hier.1 was proved unsolvable so).
+    #[test]
+    fn a_commitment_to_a_task_whose_change_delay_is_unbounded_applies() {
+        let m = model(&TRIP.replace("[all] go(x, y);", "s : go(x, y);"));
+        let (mut plan, goal) = committing(&m);
+        commit_to_first_task(&mut plan, goal);
     }
 
     /// With goals that commit, the goal `at == b` is not linked to a new
@@ -1007,27 +1021,12 @@ pub(crate) mod tests {
     #[test]
     fn a_goal_committed_to_a_task_waits_for_it_and_then_commits_below_it() {
         let m = model(TRIP);
-        let mut plan = PartialPlan::new(&m, Controllability::Dynamic)
-            .expect("supported")
-            .expect("consistent");
-        plan.set_goals_wait(false);
-        plan.set_goals_commit(true);
-        let goal = (0..plan.assertions().len())
-            .find(|&a| plan.assertions()[a].needs_support)
-            .expect("the goal");
+        let (mut plan, goal) = committing(&m);
         assert_eq!(
             plan.flaws(),
             vec![Flaw::UnsupportedAssertion(goal), Flaw::UnrefinedTask(0)]
         );
-        let commit = Resolver::CommitToTask {
-            task: 0,
-            supported: goal,
-        };
-        assert_eq!(
-            plan.resolvers(&Flaw::UnsupportedAssertion(goal)),
-            vec![commit.clone()]
-        );
-        assert!(plan.apply(&commit));
+        let commit = commit_to_first_task(&mut plan, goal);
         assert_eq!(plan.flaws(), vec![Flaw::UnrefinedTask(0)]);
         // Refined, `trip` brings its subtask `go` (task 1): the goal may only
         // be committed further down (no link to φ0's `at`, no insertion).

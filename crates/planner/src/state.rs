@@ -243,8 +243,9 @@ fn task_min_durations(model: &Model) -> Vec<i64> {
 
 /// The distance graph of a refinement's constant temporal constraints
 /// ([`crate::heuristic::template_graph`]) with each of its subtasks lasting
-/// at least its bound in `min_durations` (at least 0: the plan orders every
-/// task's start before its end).
+/// at least its bound in `min_durations`, at least 0: whatever refines a
+/// task is an action or a method of one, and the lowering gives every
+/// action a duration of at least 1.
 fn refinement_graph(
     model: &Model,
     template: Template,

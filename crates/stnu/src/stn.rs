@@ -100,9 +100,6 @@ enum Search {
     GaveUp,
 }
 
-/// The most entries the search that tells whether a new edge is already
-/// implied may pop ([`Stn::implied`]); past them the edge is added.
-const IMPLIED_EDGE_POPS: u64 = 64;
 /// How many distance facts [`Stn::within`] keeps before forgetting them all.
 const MAX_FACTS: usize = 1 << 18;
 /// How many edges added since a `distance > bound` fact was learned are
@@ -407,10 +404,16 @@ impl Stn {
 
     /// Whether the network already implies `t − s ≤ w`, so that the edge
     /// would change no distance and is left out: an edge `s → t` no heavier
-    /// is in, or a search of at most [`IMPLIED_EDGE_POPS`] entries finds a
-    /// path that short. The searches of a plan's threats walk fewer edges
-    /// (front-to-back search alone on turnandopen_ipc8-hier p01: the same
-    /// 1 183 nodes in 1.7–2.4 s of user time against 2.5–2.7 s).
+    /// is in, or [`try_within`](Self::try_within) tells without a search
+    /// (from the bounds of the origin and the schedules, or a remembered
+    /// answer). No distance changes; the searches of a plan's threats walk
+    /// fewer edges, and those on a budget may answer where they gave up
+    /// before. Front-to-back search alone on turnandopen_ipc8-hier p04,
+    /// the same 2 172 nodes: 127.1 billion instructions with every edge,
+    /// 100.0 with parallel edges left out, 88.6 with a search of up to 64
+    /// entries per new edge, 89.3 without a search (which also keeps
+    /// the cost of an added edge: `stn/push-add-pop/300` 7.2 µs against
+    /// 6.9–7.6 µs, 8.9 µs with the search).
     fn implied(&mut self, s: u32, t: u32, w: i64) -> bool {
         let (out, inn) = (&self.out[s as usize], &self.inn[t as usize]);
         let edge = |e: &u32| self.edges[*e as usize];
@@ -419,7 +422,7 @@ impl Stn {
         } else {
             inn.iter().map(edge).any(|e| e.source == s && e.weight <= w)
         };
-        parallel || self.try_within(Timepoint(s), Timepoint(t), w, IMPLIED_EDGE_POPS) == Some(true)
+        parallel || self.try_within(Timepoint(s), Timepoint(t), w, 0) == Some(true)
     }
 
     /// Restores `potential[target] ≤ potential[source] + weight` for every edge

@@ -281,34 +281,51 @@ fn a_searched_answer_is_remembered_until_a_new_edge_may_change_it() {
 }
 
 /// An edge that the network already implies changes no distance and is left
-/// out of the graph the searches walk: a duplicate, a weaker parallel edge,
-/// one that a path implies. A tighter one is added; undone, the network is
-/// as before.
+/// out of the graph the searches walk, when that is known without a search:
+/// a duplicate, a weaker parallel edge, one the bounds from the origin imply,
+/// one a remembered answer implies. One that only a search would find
+/// implied is added, as is a tighter one; undone, the network is as before.
 #[test]
 fn an_edge_the_network_implies_is_left_out() {
     let mut stn = Stn::new();
-    let t: Vec<Timepoint> = (0..3).map(|_| stn.add_timepoint()).collect();
+    let o = stn.origin();
+    let t: Vec<Timepoint> = (0..4).map(|_| stn.add_timepoint()).collect();
+    stn.add_constraint(o, t[0], Interval::new(0, 3)).unwrap();
+    stn.add_constraint(o, t[3], Interval::new(0, 10)).unwrap();
     stn.add_constraint(t[0], t[1], Interval::at_most(5))
         .unwrap();
     stn.add_constraint(t[1], t[2], Interval::at_most(5))
         .unwrap();
     let edges = |stn: &Stn| stn.distance_graph().edges.len();
-    assert_eq!(edges(&stn), 2);
+    let base = edges(&stn);
     stn.push();
+    // A duplicate and a weaker parallel edge.
     stn.add_constraint(t[0], t[1], Interval::at_most(5))
         .unwrap();
     stn.add_constraint(t[0], t[1], Interval::at_most(7))
         .unwrap();
+    // t3 − t0 ≤ 10: t3 is at most 10, t0 at least 0.
+    stn.add_constraint(t[0], t[3], Interval::at_most(10))
+        .unwrap();
+    assert_eq!(edges(&stn), base);
+    // t2 − t0 ≤ 10 by the path through t1: added, unless a search has
+    // found that path since the last edge.
+    stn.push();
     stn.add_constraint(t[0], t[2], Interval::at_most(10))
         .unwrap();
-    assert_eq!(edges(&stn), 2);
-    assert_eq!(stn.num_constraints(), 5);
+    assert_eq!(edges(&stn), base + 1);
+    stn.pop();
+    assert!(stn.within(t[0], t[2], 10));
+    stn.add_constraint(t[0], t[2], Interval::at_most(10))
+        .unwrap();
+    assert_eq!(edges(&stn), base);
+    assert_eq!(stn.num_constraints(), 8);
     stn.add_constraint(t[0], t[2], Interval::at_most(8))
         .unwrap();
-    assert_eq!(edges(&stn), 3);
+    assert_eq!(edges(&stn), base + 1);
     assert_eq!(stn.distance(t[0], t[2]), Some(8));
     stn.pop();
-    assert_eq!(edges(&stn), 2);
+    assert_eq!(edges(&stn), base);
     assert_eq!(stn.distance(t[0], t[2]), Some(10));
 }
 
