@@ -67,7 +67,8 @@
 //!   tasks are open (refining a task by it is one of the task's resolvers).
 //!   In one h_add best-first search of a task network, a goal waits only
 //!   for the tasks some ground refinement of which (for their arguments'
-//!   remaining values) changes its ground state variable.
+//!   remaining values) changes its ground state variable, or one of them
+//!   for the remaining values of its own arguments.
 //!   Without a task network, all searches but three rank open goals before
 //!   threats, by the level of their state variable in the model's
 //!   abstraction hierarchy (Knoblock's, lifted to state-variable symbols as
