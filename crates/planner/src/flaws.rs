@@ -790,7 +790,7 @@ impl PartialPlan<'_> {
     }
 
     /// The unrefined tasks, in index order.
-    fn open_tasks(&self) -> Vec<usize> {
+    pub(crate) fn open_tasks(&self) -> Vec<usize> {
         (0..self.tasks.len())
             .filter(|&k| self.tasks[k].refined_by.is_none())
             .collect()
@@ -816,20 +816,22 @@ impl PartialPlan<'_> {
         if candidates.is_empty() {
             return Vec::new();
         }
-        let (sv, needed_at) = (self.symbol(a).index(), self.assertions[a].assertion.start);
-        let keys = if self.goals_wait_by_arguments {
-            self.changed_keys(a, by_value)
-        } else {
-            None
-        };
+        // The goal's keys, looked up at the first candidate in time.
+        let mut keys: Option<Option<Vec<usize>>> = None;
         let mut out = Vec::new();
         for &k in candidates {
             if out.len() == limit {
                 break;
             }
-            let t = &self.tasks[k];
-            let (start, symbol) = (t.task.start, t.task.task.index());
-            let may_change = match &keys {
+            if !self.may_change_in_time(k, a) {
+                continue;
+            }
+            let goal_keys = keys.get_or_insert_with(|| {
+                self.goals_wait_by_arguments
+                    .then(|| self.changed_keys(a, by_value))
+                    .flatten()
+            });
+            let may_change = match goal_keys {
                 Some(keys) => {
                     !keys.is_empty()
                         && sets
@@ -843,14 +845,21 @@ impl PartialPlan<'_> {
                 }
                 None => true,
             };
-            if may_change
-                && self.prep.task_change_delays[symbol][sv]
-                    .is_some_and(|delay| self.may_follow_by(start, needed_at, delay))
-            {
+            if may_change {
                 out.push(k);
             }
         }
         out
+    }
+
+    /// Whether some refinement of task `k` may change the state variable of
+    /// goal `a` early enough to support it (its least change delay).
+    pub(crate) fn may_change_in_time(&mut self, k: usize, a: usize) -> bool {
+        let (sv, needed_at) = (self.symbol(a).index(), self.assertions[a].assertion.start);
+        let t = &self.tasks[k];
+        let (start, symbol) = (t.task.start, t.task.task.index());
+        self.prep.task_change_delays[symbol][sv]
+            .is_some_and(|delay| self.may_follow_by(start, needed_at, delay))
     }
 
     /// Whether an instance of `template` inserted outside the task network

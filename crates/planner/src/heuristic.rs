@@ -17,7 +17,9 @@
 //! effect's value appears (a condition that may come after it, such as a
 //! lifted bomb that must be defused before the lift ends, may be achieved
 //! with that very effect). It stays an over-approximation of what a plan
-//! can reach, so pruning by it loses no plan.
+//! can reach, so pruning by it loses no plan. When every action is
+//! `motivated` only the ground actions that refining φ0's tasks may bring
+//! in take part ([`descendants_of_phi0`]): no other action can be in a plan.
 //!
 //! Grounding is capped ([`MAX_GROUND_ACTIONS`] ground actions,
 //! [`MAX_GROUNDING_TRIES`] values tried); beyond it the heuristic falls
@@ -624,6 +626,115 @@ fn ground_chronicle(
     }
 }
 
+/// The most ground tasks one task of φ0 may stand for in
+/// [`descendants_of_phi0`] (the product of its arguments' domains).
+const MAX_PHI0_GROUNDINGS: usize = 100_000;
+
+/// The ground tasks that refining φ0's tasks may bring in: each task of φ0
+/// for each value its arguments may take, and, recursively, the subtasks of
+/// every ground refinement of a ground task of the set (a primitive
+/// action's body, or a method's, whatever its conditions). When every action
+/// is `motivated`, every action of a plan descends from a task of φ0, so
+/// only these ground tasks' primitive actions can happen. `None` when some
+/// action is not motivated, φ0 has no task, or grounding exceeds `budget`.
+fn descendants_of_phi0(
+    model: &Model,
+    values: &Values,
+    problem_domains: &[Domain],
+    method_domains: &[Vec<Domain>],
+    actions: &[GroundAction],
+    budget: &mut Budget,
+) -> Option<std::collections::HashSet<GroundTask>> {
+    let problem = model.problem();
+    if problem.tasks.is_empty() || !model.actions().iter().all(|a| a.motivated) {
+        return None;
+    }
+    // φ0's tasks, and the tasks of the actions φ0 names itself.
+    let roots: Vec<(usize, &[Term])> = problem
+        .tasks
+        .iter()
+        .map(|t| (t.task.index(), &t.args[..]))
+        .chain(
+            problem
+                .actions
+                .iter()
+                .map(|a| (model.action(a.action).task.index(), &a.args[..])),
+        )
+        .collect();
+    // Per ground task, the subtasks of each of its ground refinements.
+    let mut bodies: HashMap<GroundTask, Vec<GroundTask>> = HashMap::new();
+    for (_, _, i, params, subtasks) in actions {
+        let task = (model.actions()[*i].task.index(), params.clone());
+        bodies.entry(task).or_default().extend(subtasks.clone()?);
+    }
+    for (m, method) in model.methods().iter().enumerate() {
+        let ch = &method.chronicle;
+        let mut failed = false;
+        let complete =
+            ground_chronicle(model, values, ch, &method_domains[m], budget, &mut |vals| {
+                let term = |t: Term| match t {
+                    Term::Var(v) => Some(vals[v.index()]),
+                    Term::Value(x) => values.universe.index(x),
+                };
+                let args: Option<Vec<u32>> = method
+                    .parameters
+                    .iter()
+                    .map(|&p| term(Term::Var(p)))
+                    .collect();
+                let subs: Option<Vec<GroundTask>> = ch
+                    .tasks
+                    .iter()
+                    .map(|sub| {
+                        Some((
+                            sub.task.index(),
+                            sub.args
+                                .iter()
+                                .map(|&t| term(t))
+                                .collect::<Option<Vec<u32>>>()?,
+                        ))
+                    })
+                    .collect();
+                match (args, subs) {
+                    (Some(args), Some(subs)) => bodies
+                        .entry((method.task.index(), args))
+                        .or_default()
+                        .extend(subs),
+                    _ => failed = true,
+                }
+            });
+        if !complete || failed {
+            return None;
+        }
+    }
+    let mut seen = std::collections::HashSet::new();
+    let mut todo: Vec<GroundTask> = Vec::new();
+    for (symbol, args) in roots {
+        let choices: Vec<Vec<u32>> = args
+            .iter()
+            .map(|&t| match t {
+                Term::Var(v) => Some(problem_domains[v.index()].iter().collect()),
+                Term::Value(x) => values.universe.index(x).map(|i| vec![i]),
+            })
+            .collect::<Option<_>>()?;
+        let count = choices
+            .iter()
+            .try_fold(1usize, |n, c| n.checked_mul(c.len()))?;
+        if count > MAX_PHI0_GROUNDINGS {
+            return None;
+        }
+        for_each_combination(&choices, |args| todo.push((symbol, args.to_vec())));
+    }
+    while let Some(t) = todo.pop() {
+        if !seen.insert(t.clone()) {
+            continue;
+        }
+        if let Some(subs) = bodies.get(&t) {
+            todo.extend(subs.iter().filter(|s| !seen.contains(*s)).cloned());
+        }
+    }
+    Some(seen)
+}
+
 impl Reachability {
     /// Runs the analysis; `None` when grounding exceeds the cap or a
     /// template has a variable with an empty type.
@@ -632,6 +743,7 @@ impl Reachability {
         values: &Values,
         action_domains: &[Vec<Domain>],
         method_domains: &[Vec<Domain>],
+        problem_domains: &[Domain],
     ) -> Option<Reachability> {
         let nsv = model.state_variables().len();
         let mut uncovered = vec![false; nsv];
@@ -753,6 +865,20 @@ impl Reachability {
                 actions.push((pre, eff, i, params, subtasks));
             }
         }
+        // When every action descends from φ0's tasks, only the primitive
+        // actions of the ground tasks they may bring in can happen.
+        if let Some(descendants) = descendants_of_phi0(
+            model,
+            values,
+            problem_domains,
+            method_domains,
+            &actions,
+            &mut { budget },
+        ) {
+            actions.retain(|(_, _, i, params, _)| {
+                descendants.contains(&(model.actions()[*i].task.index(), params.clone()))
+            });
+        }
         // h_add by a fixpoint over the ground actions. An effect is
         // reachable when the conditions it needs are; its cost is capped
         // (`u64::MAX` stands for unreachable only).
@@ -866,11 +992,13 @@ impl PartialPlan<'_> {
                 .try_fold(1usize, |n, t| n.checked_mul(self.value_count(t)))
                 .filter(|&n| n <= MAX_CHANGE_KEYS)
         };
+        let by_value = value.filter(|&v| groundings(Some(v)).is_some());
+        if by_value.is_none() {
+            groundings(None)?;
+        }
+        let mut choices: Vec<Vec<u32>> = args.iter().map(|&x| self.values_of(x)).collect();
         let mut keys = Vec::new();
-        if let Some(v) = value
-            && groundings(Some(v)).is_some()
-        {
-            let mut choices: Vec<Vec<u32>> = args.iter().map(|&x| self.values_of(x)).collect();
+        if let Some(v) = by_value {
             choices.push(self.values_of(v));
             for_each_combination(&choices, |combo| {
                 if let Some((v, args)) = combo.split_last() {
@@ -880,13 +1008,128 @@ impl PartialPlan<'_> {
             });
             return Some(keys);
         }
-        groundings(None)?;
-        let choices: Vec<Vec<u32>> = args.iter().map(|&x| self.values_of(x)).collect();
         for_each_combination(&choices, |combo| {
             let key = ChangeKey::Variable((symbol, combo.to_vec()));
             keys.extend(changes.keys.get(&key));
         });
         Some(keys)
+    }
+
+    /// Filters the arguments and needed value of each open goal by the
+    /// supporters it may still get, when nothing but the refinement of
+    /// tasks can add assertions to the plan (goals commit to tasks and
+    /// every action is `motivated`: FAPE's downward-only refinement). A
+    /// grounding of the goal (each unbound term taking each value of its
+    /// domain, at most [`MAX_CHANGE_KEYS`] groundings) stays possible only
+    /// if an assertion of the plan that may support it by a causal link
+    /// may match it, or an open task that may change its state variable in
+    /// time may give that ground state variable that value
+    /// ([`TaskChanges`]); each term keeps the values of the possible
+    /// groundings. A goal committed to a task looks only at that task (or,
+    /// once it is refined, at what its refinement brought). Forward
+    /// checking of the goals: `c.pile == po` with `c` on `p12` and only
+    /// tasks that may move it to `p11` keeps `po` in `{p11, p12}`, and so
+    /// the dock and crane of `po`'s method before its subtasks are refined.
+    pub(crate) fn filter_goals_by_supporters(&mut self) -> Result<(), crate::state::Dead> {
+        if !self.goals_commit || !self.prep.downward_only {
+            return Ok(());
+        }
+        let prep = std::rc::Rc::clone(&self.prep);
+        let Some(changes) = prep.reach.as_ref().and_then(|r| r.changes.as_ref()) else {
+            return Ok(());
+        };
+        let universe = self.prep.values.universe.len();
+        for a in 0..self.assertions.len() {
+            let pa = &self.assertions[a];
+            if !pa.needs_support || pa.link.is_some() {
+                continue;
+            }
+            let alpha = &pa.assertion;
+            let Some(needed) = alpha.start_value() else {
+                continue;
+            };
+            let terms: Vec<Term> = alpha
+                .state_variable
+                .args
+                .iter()
+                .copied()
+                .chain([needed])
+                .collect();
+            if terms.iter().all(|&t| self.bound_value(t).is_some()) {
+                continue;
+            }
+            let count = terms
+                .iter()
+                .try_fold(1usize, |n, &t| n.checked_mul(self.value_count(t)))
+                .filter(|&n| n <= MAX_CHANGE_KEYS);
+            if count.is_none() {
+                continue;
+            }
+            let committed = pa.committed_to;
+            let links: Vec<usize> = self
+                .link_candidates(a)
+                .filter(|&b| {
+                    committed.is_none_or(|t| self.descends_from(self.assertions[b].owner, t))
+                })
+                .collect();
+            let candidates: Vec<usize> = match committed {
+                Some(t) if self.tasks[t].refined_by.is_none() => vec![t],
+                _ => self
+                    .open_tasks()
+                    .into_iter()
+                    .filter(|&k| {
+                        committed.is_none_or(|t| self.descends_from(self.tasks[k].owner, t))
+                    })
+                    .collect(),
+            };
+            let tasks: Vec<usize> = candidates
+                .into_iter()
+                .filter(|&k| self.may_change_in_time(k, a))
+                .collect();
+            let sets: Vec<Option<Vec<u64>>> =
+                tasks.iter().map(|&k| self.task_change_set(k)).collect();
+            let symbol = self.assertions[a]
+                .assertion
+                .state_variable
+                .state_variable
+                .index();
+            let choices: Vec<Vec<u32>> = terms.iter().map(|&t| self.values_of(t)).collect();
+            let mut allowed = vec![Domain::empty(universe); terms.len()];
+            for_each_combination(&choices, |combo| {
+                let Some((&value, args)) = combo.split_last() else {
+                    return;
+                };
+                let by_link = links.iter().any(|&b| {
+                    let beta = &self.assertions[b].assertion;
+                    beta.state_variable
+                        .args
+                        .iter()
+                        .zip(args)
+                        .all(|(&t, &x)| self.may_take(self.arg(t), x))
+                        && self.may_take(self.arg(beta.end_value()), value)
+                });
+                let by_task = || {
+                    let key = ChangeKey::Value((symbol, args.to_vec(), value));
+                    changes.keys.get(&key).is_some_and(|&bit| {
+                        sets.iter().any(|set| {
+                            set.as_ref()
+                                .is_none_or(|set| set[bit / 64] & (1 << (bit % 64)) != 0)
+                        })
+                    })
+                };
+                if by_link || by_task() {
+                    for (d, &x) in allowed.iter_mut().zip(combo) {
+                        d.insert(x);
+                    }
+                }
+            });
+            for (&t, d) in terms.iter().zip(&allowed) {
+                if let Arg::Var(v) = self.arg(t) {
+                    self.bindings.restrict(v, d)?;
+                }
+            }
+        }
+        Ok(self.bindings.propagate()?)
     }
 
     /// The ground state variables (a bit set over those of [`TaskChanges`])
@@ -1189,6 +1432,118 @@ mod tests {
                 .iter()
                 .any(|r| matches!(r, crate::Resolver::CommitToTask { .. }))
         })
+    }
+
+    /// `trip(y)` goes to `y` from wherever `at` is; `go` motivated or not.
+    fn trip(go_motivated: bool) -> String {
+        let motivated = if go_motivated { "motivated;" } else { "" };
+        format!(
+            "type Loc;
+             instance Loc a, b, c;
+             fluent Loc at;
+             action go(Loc x, Loc y) {{ {motivated} [all] at == x :-> y; }};
+             action trip(Loc y) {{
+               motivated;
+               :decomposition {{ constant Loc x; [all] go(x, y); }};
+             }};
+             [start] at := a;
+             [0, 10] trip(b);
+             [20] at == c;"
+        )
+    }
+
+    /// Every action motivated, only what refining φ0's `trip(b)` brings in
+    /// can happen: `go(x, b)`, never `go(a, c)`. So `at == c` is
+    /// unreachable (φ0 is pruned at once), and `go` keeps two reachable
+    /// groundings, `(a, b)` and `(b, b)` (`go(c, b)` needs `at == c`). With
+    /// `go` free to insert, `at == c` is reachable and `go` has all nine.
+    #[test]
+    fn only_what_phi0s_tasks_bring_in_is_reachable_when_every_action_is_motivated() {
+        let analysis = |go_motivated: bool| {
+            with_phi0(&trip(go_motivated), |plan| {
+                let go = plan.model().action_by_name("go").expect("declared").index();
+                let reach = plan.prep.reach.as_ref().expect("grounded");
+                let rows = reach.groundings[go].as_ref().expect("primitive").len();
+                (plan.heuristic(), rows)
+            })
+        };
+        assert_eq!(analysis(true), (None, 2));
+        // φ0 naming `go(b, c)` itself, `at == c` is reachable.
+        let named = format!("{} [10, 20] go(b, c);", trip(true));
+        assert!(with_phi0(&named, |plan| plan.heuristic()).is_some());
+        let (h, rows) = analysis(false);
+        assert!(h.is_some());
+        assert_eq!(rows, 9);
+    }
+
+    /// Every action motivated: only refining `move(r1, b)` adds to the plan.
+    const MOTIVATED_ROBOTS: &str = "
+        type Loc;
+        type Bot with { fluent Loc at; };
+        instance Loc a, b, c;
+        instance Bot r1, r2;
+        action go(Bot r, Loc x, Loc y) { motivated; [all] r.at == x :-> y; };
+        action move(Bot r, Loc y) {
+          motivated;
+          :decomposition { constant Loc x; x != y; [all] go(r, x, y); };
+        };
+        [start] r1.at := a;
+        [start] r2.at := a;
+        [0, 10] move(r1, b);
+    ";
+
+    /// The values φ0's variables `names` keep when its goals, which commit
+    /// to tasks (`commit`) or not, are filtered by their supporters; `None`
+    /// when a goal has none left.
+    fn filtered(goals: &str, names: &[&str], commit: bool) -> Option<Vec<Vec<String>>> {
+        with_phi0(&format!("{MOTIVATED_ROBOTS} {goals}"), |plan| {
+            plan.set_goals_wait(false);
+            plan.set_goals_commit(commit);
+            plan.filter_goals_by_supporters().ok()?;
+            let printer = chronicle::Printer::new(plan.model(), plan.chronicle());
+            let vars = &plan.model().problem().variables;
+            Some(
+                names
+                    .iter()
+                    .map(|&name| {
+                        let v = vars.iter().position(|v| v.name == name).expect("declared");
+                        plan.domain(plan.problem_var(v))
+                            .into_iter()
+                            .map(|x| printer.value(x))
+                            .collect()
+                    })
+                    .collect(),
+            )
+        })
+    }
+
+    /// Downward only, `r1.at == z` can be supported by φ0's `r1.at := a` or
+    /// by what `move(r1, b)` brings, so `z` keeps `a` and `b`; `r2.at == w`
+    /// only by `r2.at := a` (no refinement of `move(r1, b)` changes
+    /// `r2.at`); no bot can be at `c` at 50, so `q.at == c` is a dead end.
+    /// Goals that do not commit to tasks may get supporters inserted
+    /// anywhere: nothing is filtered.
+    #[test]
+    fn downward_only_goals_keep_the_values_their_possible_supporters_give() {
+        let goals = "constant Loc z; constant Loc w; [50] r1.at == z; [50] r2.at == w;";
+        let names = ["z", "w"];
+        let strings = |d: &[&[&str]]| -> Vec<Vec<String>> {
+            d.iter()
+                .map(|x| x.iter().map(|s| s.to_string()).collect())
+                .collect()
+        };
+        assert_eq!(
+            filtered(goals, &names, true),
+            Some(strings(&[&["a", "b"], &["a"]]))
+        );
+        assert_eq!(
+            filtered(goals, &names, false),
+            Some(strings(&[&["a", "b", "c"], &["a", "b", "c"]]))
+        );
+        assert_eq!(
+            filtered("constant Bot q; [50] q.at == c;", &["q"], true),
+            None
+        );
     }
 
     /// Whether no goal of φ0 is listed: each waits for a task.

@@ -93,7 +93,14 @@
 //!   an open goal that an assertion of the plan may support by a causal
 //!   link, since the actions still to come are in the tasks' costs). Another fixpoint over
 //!   the same ground refinements gives the ground state variables each
-//!   ground task may change (for goals waiting by arguments).
+//!   ground task may change (for goals waiting by arguments). When every
+//!   action is `motivated`, every action of a plan descends from φ0's
+//!   tasks: only the primitive actions of the ground tasks that refining
+//!   them may bring in (whatever the methods' conditions) take part in the
+//!   relaxation, so what only other actions could reach is unreachable.
+//!   Refined downward only (goals committed to tasks, nothing inserted),
+//!   each open goal keeps the arguments and values that an assertion of the
+//!   plan or an open task in time may still give it (forward checking).
 //! - **Ranking and strategy**: h_add of the open goals ([`Ranking::HAdd`])
 //!   and the count of open goals and tasks ([`Ranking::OpenFlaws`]) solve
 //!   different problems of FAPE's corpus, and so do best-first search and

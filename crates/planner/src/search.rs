@@ -332,11 +332,18 @@ fn deferred_threat(plan: &PartialPlan<'_>, order: FlawOrder, f: &Flaw) -> Option
 /// The class and start of [`SelectionKey`] for a flaw that is not forced.
 fn flaw_class(plan: &PartialPlan<'_>, order: FlawOrder, f: &Flaw) -> (u8, i64, u8) {
     if order.earliest_first {
+        let (threat, goal) = if order.goals_before_threats {
+            (1, 0)
+        } else {
+            (0, 1)
+        };
         return match f {
-            Flaw::ConflictingAssertions(i, j) => {
-                (4, plan.earliest_need(*i).max(plan.earliest_need(*j)), 0)
-            }
-            Flaw::UnsupportedAssertion(a) => (4, plan.earliest_need(*a), 1),
+            Flaw::ConflictingAssertions(i, j) => (
+                4,
+                plan.earliest_need(*i).max(plan.earliest_need(*j)),
+                threat,
+            ),
+            Flaw::UnsupportedAssertion(a) => (4, plan.earliest_need(*a), goal),
             Flaw::UnrefinedTask(t) => (4, plan.earliest_start(*t), 2),
             _ => (5, 0, 0),
         };
@@ -428,6 +435,11 @@ struct FlawOrder {
     /// 2 439 instead of 2 584 (release, `--strategy front-to-back`, session
     /// 22, before [`Member::drops_dead_children`]).
     earliest_first: bool,
+    /// With [`earliest_first`](Self::earliest_first), goals come before
+    /// threats at the same time: a goal's link binds variables on which a
+    /// threat's separations would branch (docks-hier hier.3: the bounded
+    /// front-to-back search alone in 4 485 nodes instead of 8 552).
+    goals_before_threats: bool,
 }
 
 impl FlawOrder {
@@ -441,6 +453,7 @@ impl FlawOrder {
         goals_by_abstraction: false,
         goals_commit: false,
         earliest_first: false,
+        goals_before_threats: false,
     };
 }
 
@@ -752,6 +765,23 @@ impl Member {
         }
     }
 
+    /// The front-to-back search as a bounded dive ([`DiveBound`]: plans of
+    /// growing size), goals before threats at the same time
+    /// ([`FlawOrder::goals_before_threats`]): a recursion that the dive
+    /// follows down forever (docks-full-hier p0's `navigate`, whose every
+    /// refinement but the recursive one failed) cannot hold it.
+    fn front_to_back_bounded() -> Member {
+        let dive = Member::front_to_back();
+        Member {
+            bounded: true,
+            order: FlawOrder {
+                goals_before_threats: true,
+                ..dive.order
+            },
+            ..dive
+        }
+    }
+
     /// The same search with open goals ranked by abstraction
     /// ([`FlawOrder::goals_by_abstraction`]).
     fn by_abstraction(self) -> Member {
@@ -841,6 +871,20 @@ impl Member {
 ///   lost); on four slices, 15 (turnandopen-hier p02 and p03 in 38 and
 ///   41 s, hiking p07 in 35 s, none lost; hier.2c in 47 s, blocks full-hier
 ///   p05-1 in 46 s). Four kept.
+/// - with a task network whose actions are all `motivated`, a ninth search:
+///   the front-to-back search again, as a bounded dive with goals before
+///   threats ([`Member::front_to_back_bounded`]). Session 26 restricted the
+///   reachability analysis of such problems to what refining φ0's tasks may
+///   bring in (`descendants_of_phi0`): the front-to-back dive alone then
+///   solved docks-hier hier.2, hier.2b, hier.2c in 535, 647 and 245 nodes
+///   (9 919, 33 627, 2 738 before), but no longer docks-full-hier p0, p0b,
+///   p1, p1b (it followed `navigate`'s recursion down forever, 2 000 nodes
+///   in 20 s at depth 1 000), and not hier.3 in 20 s (153 002 nodes). As a
+///   bounded dive with goals before threats, alone at 20 s on the 41
+///   entirely hierarchical problems of the 141: 28 solved (the dive: 32),
+///   p0, p0b, p1, p1b in 1 070, 1 767, 3 131 and 5 396 nodes, hier.3 (FAPE
+///   6.1 s, the last problem FAPE solves that we did not) in 4 485 (0.6 s);
+///   without goals before threats 27, hier.3 in 8 552, p1b in 18 181.
 /// - with a task network, the open-flaws dive gives way to an h_add best-first
 ///   search that selects goals first. Measured on the corpus at 20 s with goals
 ///   first in every search: hiking_ipc8-hier p1-2-8 solved (1.2 s) and p1-2-7
@@ -995,7 +1039,7 @@ fn members(config: &PlannerConfig, hierarchical: bool, entirely: bool) -> Vec<Me
             ..Member::waiting_by_arguments()
         };
         return if hierarchical {
-            vec![
+            let mut searches = vec![
                 best_first(Ranking::HAdd),
                 Member::new(Strategy::BestFirst, Ranking::OpenFlaws, goals_by_time),
                 if entirely {
@@ -1017,7 +1061,11 @@ fn members(config: &PlannerConfig, hierarchical: bool, entirely: bool) -> Vec<Me
                 Member::new(Strategy::BestFirst, Ranking::HAdd, exact_counts),
                 waiting_by_arguments,
                 waiting_by_arguments.by_abstraction(),
-            ]
+            ];
+            if entirely {
+                searches.push(Member::front_to_back_bounded());
+            }
+            searches
         } else {
             vec![
                 best_first(Ranking::HAdd),
@@ -1572,18 +1620,26 @@ action unload() {
         solves_where_the_other_does_not(&m, by_arguments, by_arguments.by_abstraction(), 2_000);
     }
 
-    /// docks-full-hier p0 (FAPE: 11.1 s): the search whose goals wait by
-    /// arguments solves it alone in 5 644 nodes when open goals come first
-    /// by abstraction, and not in 40 000 in the usual order (release).
+    /// docks-full-hier p0 (FAPE: 11.1 s): the bounded front-to-back search
+    /// solves it alone in 1 070 nodes; the dive follows `navigate`'s
+    /// recursion down (release: 1 200 nodes at depths past 500). (Before
+    /// session 26's reachability of what φ0's tasks bring in, the search
+    /// whose goals wait by arguments solved it in 5 644 nodes with goals
+    /// first by abstraction, not in 40 000 without; with it, neither does
+    /// in 30 s.)
     #[test]
-    fn goals_by_abstraction_solve_docks_full_hier_p0_with_a_task_network() {
+    fn the_bounded_front_to_back_search_solves_docks_full_hier_p0() {
         let m = crate::flaws::tests::corpus_model(
             "docks-full-hier",
             "docks-full-hier.dom.anml",
             "docks-full-hier.p0.pb.anml",
         );
-        let by_arguments = Member::waiting_by_arguments();
-        solves_where_the_other_does_not(&m, by_arguments.by_abstraction(), by_arguments, 8_000);
+        solves_where_the_other_does_not(
+            &m,
+            Member::front_to_back_bounded(),
+            Member::front_to_back(),
+            1_200,
+        );
     }
 
     /// Race move_obj2 (entirely hierarchical): the search that refines
@@ -1830,6 +1886,35 @@ action unload() {
         assert!(rank(earliest, goal) < rank(earliest, &visit));
         let usual = FlawOrder::DEFAULT;
         assert!(rank(usual, &visit) < rank(usual, goal));
+    }
+
+    /// At the same time, the front-to-back search ranks a threat before a
+    /// goal; its bounded form, goals before threats, the other way round.
+    #[test]
+    fn the_bounded_front_to_back_search_ranks_goals_before_threats() {
+        let m = model(
+            "type Loc; instance Loc a, b; fluent Loc loc; [start] loc := a; [0, 10] loc == b;",
+        );
+        let mut plan = phi0(&m);
+        plan.set_goals_wait(false);
+        let flaws = plan.flaws();
+        let kind = |threat: bool| {
+            flaws
+                .iter()
+                .find(|f| matches!(f, Flaw::ConflictingAssertions(..)) == threat)
+                .expect("a threat and a goal")
+        };
+        let (threat, goal) = (kind(true), kind(false));
+        assert!(matches!(goal, Flaw::UnsupportedAssertion(_)), "{flaws:?}");
+        let rank = |order, f: &Flaw| flaw_class(&plan, order, f);
+        let (dive, bounded) = (
+            Member::front_to_back().order,
+            Member::front_to_back_bounded().order,
+        );
+        assert_eq!(rank(dive, threat).1, rank(dive, goal).1);
+        assert!(rank(dive, threat) < rank(dive, goal));
+        assert!(rank(bounded, goal) < rank(bounded, threat));
+        assert!(Member::front_to_back_bounded().bounded);
     }
 
     #[test]

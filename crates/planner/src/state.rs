@@ -64,6 +64,9 @@ pub(crate) struct Prepared<'m> {
     /// Per state variable: its level in the abstraction hierarchy (see
     /// [`abstraction_levels`]).
     pub(crate) abstraction_level: Vec<u32>,
+    /// Every action is `motivated`: when goals commit to tasks, nothing but
+    /// the refinement of tasks adds to the plan.
+    pub(crate) downward_only: bool,
 }
 
 /// The templates that may refine `task` (its methods and its primitive
@@ -467,8 +470,13 @@ impl<'m> Prepared<'m> {
             .map(|m| domains(&m.chronicle))
             .collect::<Result<_, _>>()?;
         let problem_domains = domains(model.problem())?;
-        let reach =
-            crate::heuristic::Reachability::new(model, &values, &action_domains, &method_domains);
+        let reach = crate::heuristic::Reachability::new(
+            model,
+            &values,
+            &action_domains,
+            &method_domains,
+            &problem_domains,
+        );
         let mut reachable_table = vec![None; model.actions().len()];
         if let Some(r) = &reach {
             for (i, rows) in r.groundings.iter().enumerate() {
@@ -540,6 +548,7 @@ impl<'m> Prepared<'m> {
             reach,
             reachable_table,
             abstraction_level: abstraction_levels(model),
+            downward_only: model.actions().iter().all(|a| a.motivated),
         })
     }
 
@@ -1382,11 +1391,14 @@ impl<'m> PartialPlan<'m> {
         Ok(instance)
     }
 
-    /// Propagates the binding network, posts exact delays of bound delay
-    /// variables and, unless controllability is ignored, rejects a plan whose
+    /// Propagates the binding network, filters the open goals by the
+    /// supporters they may still get (downward-only refinement,
+    /// [`PartialPlan::filter_goals_by_supporters`]), posts exact delays of
+    /// bound delay variables and, unless controllability is ignored, rejects a plan whose
     /// STN squeezes a contingent duration (pseudo-controllability).
     pub(crate) fn close(&mut self) -> Result<(), Dead> {
         self.bindings.propagate()?;
+        self.filter_goals_by_supporters()?;
         for i in 0..self.delays.len() {
             if self.delay_exact[i] {
                 continue;
