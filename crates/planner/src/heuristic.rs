@@ -280,6 +280,45 @@ type GroundTasks = (Vec<HashMap<Vec<u32>, u64>>, Option<TaskChanges>);
 /// and its ground subtasks.
 type GroundRefinement = (usize, u64, Vec<usize>);
 
+/// Calls `each` with every method and each grounding of its variables
+/// (their values, by variable index); `false` when `budget` runs out.
+fn for_each_method_grounding(
+    model: &Model,
+    values: &Values,
+    method_domains: &[Vec<Domain>],
+    budget: &mut Budget,
+    each: &mut dyn FnMut(&chronicle::Method, &[u32]),
+) -> bool {
+    model.methods().iter().enumerate().all(|(m, method)| {
+        ground_chronicle(
+            model,
+            values,
+            &method.chronicle,
+            &method_domains[m],
+            budget,
+            &mut |vals| each(method, vals),
+        )
+    })
+}
+
+/// The value of `t` in a grounding `vals` of its chronicle's variables.
+fn ground_term(values: &Values, vals: &[u32], t: Term) -> Option<u32> {
+    match t {
+        Term::Var(v) => Some(vals[v.index()]),
+        Term::Value(x) => values.universe.index(x),
+    }
+}
+
+/// The values of `method`'s parameters (its task's arguments) in a
+/// grounding `vals` of its variables.
+fn method_args(values: &Values, method: &chronicle::Method, vals: &[u32]) -> Option<Vec<u32>> {
+    method
+        .parameters
+        .iter()
+        .map(|&p| ground_term(values, vals, Term::Var(p)))
+        .collect()
+}
+
 /// The cost of every ground task of `model` that a refinement can achieve:
 /// the least, over its ground refinements (a primitive action of the task,
 /// or a method), of one plus the h_add costs of the refinement's conditions
@@ -341,65 +380,61 @@ fn task_costs(
                 .collect(),
         );
     }
-    for (m, method) in model.methods().iter().enumerate() {
-        let ch = &method.chronicle;
-        let mut failed = false;
-        let complete =
-            ground_chronicle(model, values, ch, &method_domains[m], budget, &mut |vals| {
-                let term = |t: Term| match t {
-                    Term::Var(v) => Some(vals[v.index()]),
-                    Term::Value(x) => values.universe.index(x),
-                };
-                let args: Option<Vec<u32>> = method
-                    .parameters
-                    .iter()
-                    .map(|&p| term(Term::Var(p)))
-                    .collect();
-                let terms = |ts: &[Term]| ts.iter().map(|&t| term(t)).collect::<Option<Vec<u32>>>();
-                let fluent = |a: &chronicle::TemporalAssertion, v: Term| -> Option<Fluent> {
-                    let args = terms(&a.state_variable.args)?;
-                    Some((a.state_variable.state_variable.index(), args, term(v)?))
-                };
-                let mut fixed = 0u64;
-                for a in &ch.assertions {
-                    let Some(v) = a.start_value() else { continue };
-                    let Some(f) = fluent(a, v) else {
-                        failed = true;
-                        return;
-                    };
-                    let c = condition_cost(&f);
-                    if c == u64::MAX {
-                        return;
-                    }
-                    fixed = fixed.saturating_add(c).min(MAX_COST);
-                }
-                let mut subs = Vec::with_capacity(ch.tasks.len());
-                for sub in &ch.tasks {
-                    let Some(sargs) = terms(&sub.args) else {
-                        failed = true;
-                        return;
-                    };
-                    subs.push(ground(sub.task.index(), sargs, &mut index));
-                }
-                let Some(args) = args else {
+    let mut failed = false;
+    let complete = for_each_method_grounding(
+        model,
+        values,
+        method_domains,
+        budget,
+        &mut |method, vals| {
+            let ch = &method.chronicle;
+            let term = |t: Term| ground_term(values, vals, t);
+            let args = method_args(values, method, vals);
+            let terms = |ts: &[Term]| ts.iter().map(|&t| term(t)).collect::<Option<Vec<u32>>>();
+            let fluent = |a: &chronicle::TemporalAssertion, v: Term| -> Option<Fluent> {
+                let args = terms(&a.state_variable.args)?;
+                Some((a.state_variable.state_variable.index(), args, term(v)?))
+            };
+            let mut fixed = 0u64;
+            for a in &ch.assertions {
+                let Some(v) = a.start_value() else { continue };
+                let Some(f) = fluent(a, v) else {
                     failed = true;
                     return;
                 };
-                let mut changed = Vec::new();
-                for a in ch.all_assertions().filter(|a| a.is_change()) {
-                    let Some(f) = fluent(a, a.end_value()) else {
-                        failed = true;
-                        return;
-                    };
-                    changed.extend(keys_of(f, &mut keys));
+                let c = condition_cost(&f);
+                if c == u64::MAX {
+                    return;
                 }
-                let t = ground(method.task.index(), args, &mut index);
-                refinements.push((t, fixed, subs));
-                own.push(changed);
-            });
-        if !complete || failed {
-            return None;
-        }
+                fixed = fixed.saturating_add(c).min(MAX_COST);
+            }
+            let mut subs = Vec::with_capacity(ch.tasks.len());
+            for sub in &ch.tasks {
+                let Some(sargs) = terms(&sub.args) else {
+                    failed = true;
+                    return;
+                };
+                subs.push(ground(sub.task.index(), sargs, &mut index));
+            }
+            let Some(args) = args else {
+                failed = true;
+                return;
+            };
+            let mut changed = Vec::new();
+            for a in ch.all_assertions().filter(|a| a.is_change()) {
+                let Some(f) = fluent(a, a.end_value()) else {
+                    failed = true;
+                    return;
+                };
+                changed.extend(keys_of(f, &mut keys));
+            }
+            let t = ground(method.task.index(), args, &mut index);
+            refinements.push((t, fixed, subs));
+            own.push(changed);
+        },
+    );
+    if !complete || failed {
+        return None;
     }
     let mut cost = vec![u64::MAX; index.len()];
     loop {
@@ -667,44 +702,40 @@ fn descendants_of_phi0(
         let task = (model.actions()[*i].task.index(), params.clone());
         bodies.entry(task).or_default().extend(subtasks.clone()?);
     }
-    for (m, method) in model.methods().iter().enumerate() {
-        let ch = &method.chronicle;
-        let mut failed = false;
-        let complete =
-            ground_chronicle(model, values, ch, &method_domains[m], budget, &mut |vals| {
-                let term = |t: Term| match t {
-                    Term::Var(v) => Some(vals[v.index()]),
-                    Term::Value(x) => values.universe.index(x),
-                };
-                let args: Option<Vec<u32>> = method
-                    .parameters
-                    .iter()
-                    .map(|&p| term(Term::Var(p)))
-                    .collect();
-                let subs: Option<Vec<GroundTask>> = ch
-                    .tasks
-                    .iter()
-                    .map(|sub| {
-                        Some((
-                            sub.task.index(),
-                            sub.args
-                                .iter()
-                                .map(|&t| term(t))
-                                .collect::<Option<Vec<u32>>>()?,
-                        ))
-                    })
-                    .collect();
-                match (args, subs) {
-                    (Some(args), Some(subs)) => bodies
-                        .entry((method.task.index(), args))
-                        .or_default()
-                        .extend(subs),
-                    _ => failed = true,
-                }
-            });
-        if !complete || failed {
-            return None;
-        }
+    let mut failed = false;
+    let complete = for_each_method_grounding(
+        model,
+        values,
+        method_domains,
+        budget,
+        &mut |method, vals| {
+            let term = |t: Term| ground_term(values, vals, t);
+            let args = method_args(values, method, vals);
+            let subs: Option<Vec<GroundTask>> = method
+                .chronicle
+                .tasks
+                .iter()
+                .map(|sub| {
+                    Some((
+                        sub.task.index(),
+                        sub.args
+                            .iter()
+                            .map(|&t| term(t))
+                            .collect::<Option<Vec<u32>>>()?,
+                    ))
+                })
+                .collect();
+            match (args, subs) {
+                (Some(args), Some(subs)) => bodies
+                    .entry((method.task.index(), args))
+                    .or_default()
+                    .extend(subs),
+                _ => failed = true,
+            }
+        },
+    );
+    if !complete || failed {
+        return None;
     }
     let mut seen = std::collections::HashSet::new();
     let mut todo: Vec<GroundTask> = Vec::new();
