@@ -90,7 +90,7 @@ fn the_strategy_portfolio_solves_what_the_dives_solve() {
     // Of the eight searches, the h_add dive does a quarter of a best-first
     // search's work per round, and its deep nodes cost more than their
     // shallow ones: the portfolio needs about 48 times its nodes at most
-    // (3 225 against 193 in session 25; 3 530 in session 24, with tasks lasting at least their
+    // (3 214 against 193 in session 26, 3 225 in session 25; 3 530 in session 24, with tasks lasting at least their
     // shortest refinement; 4 411 against 210 in session 21, 10 025 before;
     // measured in release).
     let portfolio = nodes_with(&logistics, Strategy::Portfolio, Ranking::Portfolio, 12_000);
@@ -122,7 +122,8 @@ fn best_first_and_portfolio(
 #[test]
 fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
     // hiking_ipc8-hier p1-2-8: the portfolio, whose fourth search selects
-    // open goals before tasks, solves it in 1 704 nodes (1 738 in session
+    // open goals before tasks, solves it in 1 856 nodes (session 26, with
+    // a ninth search; 1 704 in session 25, 1 738 in session
     // 24, 2 510 in session 23, 2 876 in session 22, 2 835 in session 21; 7 866 in session 20, before unification
     // tests and revisions counted as work; 23 594 in session
     // 19, 80 088 in session 18, when the third search was the usual-order dive and not the
@@ -141,7 +142,7 @@ fn the_portfolio_of_a_task_network_links_goals_first_in_one_search() {
 fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() {
     // satellite_ipc8-hier p02: the portfolio, whose fifth search is a
     // bounded dive with goals first, not waiting for tasks, solves it in
-    // 3 626 nodes (3 794 in session 24, 3 804 in session 23, 3 785 in session 22, 11 514 in session 20, 17 025 in
+    // 3 626 nodes (sessions 25 and 26; 3 794 in session 24, 3 804 in session 23, 3 785 in session 22, 11 514 in session 20, 17 025 in
     // session 19, 18 797 in session 18). With a best-first search in its
     // place the portfolio did not in 20 s (144 572 nodes). Alone, in 10
     // s, neither that search as an unbounded dive (117 847 nodes) nor an unbounded goals-first dive
@@ -158,9 +159,12 @@ fn the_portfolio_of_a_task_network_has_a_bounded_dive_whose_goals_do_not_wait() 
 #[test]
 fn the_portfolio_of_a_task_network_gives_its_exact_counts_search_full_turns() {
     // docks-hier hier.2: the portfolio's search that counts resolvers
-    // exactly solves it alone in 4 640 nodes, the front-to-back search in
-    // 133 332 (since session 25; until then no other search of the
-    // portfolio did in 60 s). The portfolio solves it in 23 536 nodes with
+    // exactly solved it alone in 4 640 nodes (an older figure), the
+    // front-to-back search in 133 332 in session 25 and in 535 since session
+    // 26 (goals filtered by their supporters, reachability of what φ0's
+    // tasks bring in), when the portfolio solves it in 1 606 nodes; until
+    // session 25 no other search of the portfolio did in 60 s. It solved
+    // it in 23 536 nodes with
     // the exact counts on full turns (session 25; 46 056 in session 24, 74 762 in session 23, 79 695 in session 22, 69 306 in session 21, the
     // front-to-back search on four slices; 58 853 in session 20 on two, 48 914 in session 19; 46 732 in
     // session 18), in 138 242 on quarter turns in session 18 (measured in
@@ -177,7 +181,7 @@ fn the_portfolio_of_a_task_network_gives_its_exact_counts_search_full_turns() {
 fn the_portfolio_of_a_task_network_ranks_goals_with_tasks_by_time_in_one_search() {
     // tms-hier p05: the portfolio, whose second search ranks open goals
     // with the unrefined tasks by the earliest time each is needed, solves
-    // it in 14 501 nodes (sessions 24 and 25; 14 494 in session 23, 14 190 in session 22, 10 278 in session 20, 6 877 in session 19; that
+    // it in 14 110 nodes (session 26; 14 501 in sessions 24 and 25; 14 494 in session 23, 14 190 in session 22, 10 278 in session 20, 6 877 in session 19; that
     // search alone in 1 288); best-first in the usual flaw order, h_add and
     // open flaws interleaved, does not within 20 000, nor either alone
     // within 8 000 (measured in release).
