@@ -669,9 +669,10 @@ const MAX_PHI0_GROUNDINGS: usize = 100_000;
 /// for each value its arguments may take, and, recursively, the subtasks of
 /// every ground refinement of a ground task of the set (a primitive
 /// action's body, or a method's, whatever its conditions). When every action
-/// is `motivated`, every action of a plan descends from a task of φ0, so
-/// only these ground tasks' primitive actions can happen. `None` when some
-/// action is not motivated, φ0 has no task, or grounding exceeds `budget`.
+/// is `motivated` (the only case it is asked for), every action of a plan
+/// descends from a task of φ0, so only these ground tasks' primitive
+/// actions can happen. `None` when φ0 has no task or grounding exceeds
+/// `budget`.
 fn descendants_of_phi0(
     model: &Model,
     values: &Values,
@@ -681,7 +682,7 @@ fn descendants_of_phi0(
     budget: &mut Budget,
 ) -> Option<std::collections::HashSet<GroundTask>> {
     let problem = model.problem();
-    if problem.tasks.is_empty() || !model.actions().iter().all(|a| a.motivated) {
+    if problem.tasks.is_empty() {
         return None;
     }
     // φ0's tasks, and the tasks of the actions φ0 names itself.
@@ -767,14 +768,16 @@ fn descendants_of_phi0(
 }
 
 impl Reachability {
-    /// Runs the analysis; `None` when grounding exceeds the cap or a
-    /// template has a variable with an empty type.
+    /// Runs the analysis (restricted to what φ0's tasks bring in when
+    /// `downward_only`: every action is `motivated`); `None` when grounding
+    /// exceeds the cap or a template has a variable with an empty type.
     pub(crate) fn new(
         model: &Model,
         values: &Values,
         action_domains: &[Vec<Domain>],
         method_domains: &[Vec<Domain>],
         problem_domains: &[Domain],
+        downward_only: bool,
     ) -> Option<Reachability> {
         let nsv = model.state_variables().len();
         let mut uncovered = vec![false; nsv];
@@ -898,14 +901,16 @@ impl Reachability {
         }
         // When every action descends from φ0's tasks, only the primitive
         // actions of the ground tasks they may bring in can happen.
-        if let Some(descendants) = descendants_of_phi0(
-            model,
-            values,
-            problem_domains,
-            method_domains,
-            &actions,
-            &mut { budget },
-        ) {
+        if downward_only
+            && let Some(descendants) = descendants_of_phi0(
+                model,
+                values,
+                problem_domains,
+                method_domains,
+                &actions,
+                &mut { budget },
+            )
+        {
             actions.retain(|(_, _, i, params, _)| {
                 descendants.contains(&(model.actions()[*i].task.index(), params.clone()))
             });

@@ -1138,7 +1138,7 @@ pub fn plan(
     let mut searches = Vec::new();
     let prep = Rc::new(Prepared::new(model)?);
     let hierarchical = !model.problem().tasks.is_empty();
-    let entirely = hierarchical && model.actions().iter().all(|a| a.motivated);
+    let entirely = hierarchical && prep.downward_only;
     for member in members(config, hierarchical, entirely) {
         match Search::new(&prep, config, member)? {
             Some(search) => searches.push(search),

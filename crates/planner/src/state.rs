@@ -470,12 +470,14 @@ impl<'m> Prepared<'m> {
             .map(|m| domains(&m.chronicle))
             .collect::<Result<_, _>>()?;
         let problem_domains = domains(model.problem())?;
+        let downward_only = model.actions().iter().all(|a| a.motivated);
         let reach = crate::heuristic::Reachability::new(
             model,
             &values,
             &action_domains,
             &method_domains,
             &problem_domains,
+            downward_only,
         );
         let mut reachable_table = vec![None; model.actions().len()];
         if let Some(r) = &reach {
@@ -548,7 +550,7 @@ impl<'m> Prepared<'m> {
             reach,
             reachable_table,
             abstraction_level: abstraction_levels(model),
-            downward_only: model.actions().iter().all(|a| a.motivated),
+            downward_only,
         })
     }
 
