@@ -1075,6 +1075,8 @@ impl PartialPlan<'_> {
             return Ok(());
         };
         let universe = self.prep.values.universe.len();
+        // Each open task's ground change set, built once for all goals.
+        let mut sets: HashMap<usize, Option<Vec<u64>>> = HashMap::new();
         for a in 0..self.assertions.len() {
             let pa = &self.assertions[a];
             if !pa.needs_support || pa.link.is_some() {
@@ -1122,8 +1124,9 @@ impl PartialPlan<'_> {
                 .into_iter()
                 .filter(|&k| self.may_change_in_time(k, a))
                 .collect();
-            let sets: Vec<Option<Vec<u64>>> =
-                tasks.iter().map(|&k| self.task_change_set(k)).collect();
+            for &k in &tasks {
+                sets.entry(k).or_insert_with(|| self.task_change_set(k));
+            }
             let symbol = self.assertions[a]
                 .assertion
                 .state_variable
@@ -1147,8 +1150,9 @@ impl PartialPlan<'_> {
                 let by_task = || {
                     let key = ChangeKey::Value((symbol, args.to_vec(), value));
                     changes.keys.get(&key).is_some_and(|&bit| {
-                        sets.iter().any(|set| {
-                            set.as_ref()
+                        tasks.iter().any(|k| {
+                            sets[k]
+                                .as_ref()
                                 .is_none_or(|set| set[bit / 64] & (1 << (bit % 64)) != 0)
                         })
                     })
