@@ -26,6 +26,13 @@ pub enum Strategy {
     /// whose supporter is a motivated action below an inserted one is not
     /// found.
     FrontToBack,
+    /// A greedy forward search over the ground actions, one at a time, whose
+    /// sequential plan is lifted into a partial-order plan of TemPlan
+    /// (`crate::sequential`): flat problems of an initial state and final
+    /// goals only. It proves nothing: when it finds no sequential plan, or
+    /// its plan does not fit the temporal model, the answer is
+    /// [`Outcome::LimitReached`].
+    Sequential,
     /// Both, each in its own search, interleaved; the first answer wins.
     /// Depth-first dives solve big problems of FAPE's corpus that
     /// best-first does not finish (logistics and satellite hierarchies),
@@ -41,11 +48,12 @@ pub enum Strategy {
     /// on quarter turns, two h_add best-first searches whose open goals wait
     /// only for the tasks that may change their ground state variable (the
     /// second with open goals first by abstraction level); a flat
-    /// problem has h_add
-    /// best-first, open flaws at weights 1 and 2, h_add at weight 1, the
-    /// h_add dive, an h_add dive that does not defer threats, and, on quarter
-    /// turns, h_add best-first with open goals ranked by time and h_add at
-    /// weight 1 counting resolvers exactly.
+    /// problem has h_add best-first, then, with open goals before threats
+    /// by abstraction level, open flaws at weights 1 and 2, h_add at weight
+    /// 1, the h_add dive, an h_add dive that does not defer threats and, on
+    /// quarter turns, h_add best-first; then, on quarter turns, h_add at
+    /// weight 1 counting resolvers exactly, open flaws at weight 2, and, on
+    /// eight turns, the [`Strategy::Sequential`] search.
     Portfolio,
 }
 
@@ -130,7 +138,8 @@ impl Default for PlannerConfig {
 /// Figures of a search.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct SearchStats {
-    /// Partial plans whose flaws were computed.
+    /// Partial plans whose flaws were computed, and states the forward
+    /// search of [`Strategy::Sequential`] expanded.
     pub nodes_expanded: u64,
     /// Partial plans created by a consistent resolver.
     pub nodes_generated: u64,

@@ -45,11 +45,22 @@ const MAX_GROUNDING_TRIES: usize = 20_000_000;
 
 /// What the grounding may still spend.
 #[derive(Clone, Copy, Debug)]
-struct Budget {
+pub(crate) struct Budget {
     /// Ground actions it may still build.
     actions: usize,
     /// Values it may still try.
     tries: usize,
+}
+
+impl Budget {
+    /// The whole budget of one grounding ([`MAX_GROUND_ACTIONS`],
+    /// [`MAX_GROUNDING_TRIES`]).
+    pub(crate) fn full() -> Budget {
+        Budget {
+            actions: MAX_GROUND_ACTIONS,
+            tries: MAX_GROUNDING_TRIES,
+        }
+    }
 }
 
 /// The greatest h_add cost of a reachable fluent. A fluent's cost sums
@@ -299,6 +310,38 @@ fn for_each_method_grounding(
             &mut |vals| each(method, vals),
         )
     })
+}
+
+/// Each primitive action template (its index) with the groundings of its
+/// chronicle's variables ([`ground_chronicle`] over `action_domains`);
+/// `None` when `budget` runs out.
+pub(crate) fn primitive_groundings(
+    model: &Model,
+    values: &Values,
+    action_domains: &[Vec<Domain>],
+    budget: &mut Budget,
+) -> Option<Vec<(usize, Vec<Vec<u32>>)>> {
+    let mut all = Vec::new();
+    for (i, template) in model.actions().iter().enumerate() {
+        let id = model.action_by_name(&template.name)?;
+        if !model.is_primitive(id) {
+            continue;
+        }
+        let mut out = Vec::new();
+        let complete = ground_chronicle(
+            model,
+            values,
+            &template.chronicle,
+            &action_domains[i],
+            budget,
+            &mut |vals| out.push(vals.to_vec()),
+        );
+        if !complete {
+            return None;
+        }
+        all.push((i, out));
+    }
+    Some(all)
 }
 
 /// The value of `t` in a grounding `vals` of its chronicle's variables.
@@ -823,31 +866,11 @@ impl Reachability {
         }
         // Ground actions: preconditions and effects as fluent indices.
         let mut actions: Vec<GroundAction> = Vec::new();
-        let mut budget = Budget {
-            actions: MAX_GROUND_ACTIONS,
-            tries: MAX_GROUNDING_TRIES,
-        };
-        for (i, template) in model.actions().iter().enumerate() {
-            let id = model.action_by_name(&template.name)?;
-            if !model.is_primitive(id) {
-                continue;
-            }
+        let mut budget = Budget::full();
+        for (i, out) in primitive_groundings(model, values, action_domains, &mut budget)? {
+            let template = &model.actions()[i];
             let ch = &template.chronicle;
             let needs = conditions_before(ch, &template.duration_constraint());
-            let mut out = Vec::new();
-            let complete = ground_chronicle(
-                model,
-                values,
-                ch,
-                &action_domains[i],
-                &mut budget,
-                &mut |vals| {
-                    out.push(vals.to_vec());
-                },
-            );
-            if !complete {
-                return None;
-            }
             for vals in out {
                 let term = |t: Term| match t {
                     Term::Var(v) => Some(vals[v.index()]),

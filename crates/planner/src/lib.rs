@@ -110,6 +110,16 @@
 //!   dive's costly deep nodes do not crowd out best-first; the dives get a
 //!   quarter of a best-first search's turn), and the first answer wins;
 //!   best-first keeps it complete.
+//! - **A sequential plan as a seed** ([`Strategy::Sequential`], a member of
+//!   a flat problem's portfolio): greedy best-first search over the ground
+//!   actions taken one at a time (FF heuristic, helpful actions, deferred
+//!   evaluation) finds a sequence, which is lifted into the partial plan:
+//!   each action instantiated with its ground arguments, each condition and
+//!   goal linked to its establisher in the sequence, each threat separated
+//!   by the disjunct the sequence's schedule satisfies. The result is a
+//!   partial-order plan checked by the same flaws and the same DC test;
+//!   the search that made it never claims a problem unsolvable (a sequence
+//!   of whole actions misses plans that need concurrency).
 //! - **Motivated actions** may be inserted as supporters; each is then an
 //!   unmotivated action that an open task, or a new parent (a method or
 //!   action with a subtask of its task), takes. When φ0 has tasks these
@@ -140,6 +150,7 @@ mod flaws;
 mod heuristic;
 mod output;
 mod search;
+mod sequential;
 mod state;
 
 pub use config::{

@@ -14,6 +14,7 @@ use crate::config::{
     Controllability, Outcome, PlanError, PlannerConfig, Progress, Ranking, SearchStats, Strategy,
 };
 use crate::flaws::{Flaw, Resolver};
+use crate::sequential::{ForwardSearch, ForwardStep, SequentialProblem};
 use crate::state::{PartialPlan, Prepared};
 
 /// A search node: the resolver that made it from its parent.
@@ -518,6 +519,17 @@ struct Search<'m> {
     controllability: Controllability,
     /// See [`Member::drops_dead_children`].
     drops_dead_children: bool,
+    /// While it runs: the forward search whose plan seeds this one
+    /// ([`Member::sequential`]).
+    forward: Option<ForwardSearch>,
+    /// The forward search's work once it is done.
+    forward_work: u64,
+    /// Whether running out of nodes proves that no plan exists: not for a
+    /// search seeded by a sequential plan, whose root is not φ0.
+    proves_unsolvable: bool,
+    /// It has given up (its forward search found no plan, or the plan did
+    /// not lift, or its seeded space ran out): it takes no more turns.
+    idle: bool,
 }
 
 impl<'m> Search<'m> {
@@ -533,6 +545,7 @@ impl<'m> Search<'m> {
             weight,
             turn,
             drops_dead_children,
+            sequential,
         }: Member,
     ) -> Result<Option<Search<'m>>, PlanError> {
         let model = prep.model;
@@ -544,7 +557,16 @@ impl<'m> Search<'m> {
         plan.set_goals_wait(order.goals_wait && !order.goals_commit);
         plan.set_goals_commit(order.goals_commit);
         plan.set_goals_wait_by_arguments(order.goals_wait_by_arguments);
+        let forward = if sequential {
+            SequentialProblem::new(&plan).map(ForwardSearch::new)
+        } else {
+            None
+        };
         Ok(Some(Search {
+            idle: sequential && forward.is_none(),
+            forward,
+            forward_work: 0,
+            proves_unsolvable: !sequential,
             plan,
             nodes: vec![Node {
                 parent: ROOT,
@@ -553,7 +575,7 @@ impl<'m> Search<'m> {
                 penalty: 0,
             }],
             open: match strategy {
-                Strategy::DepthFirst | Strategy::FrontToBack => {
+                Strategy::DepthFirst | Strategy::FrontToBack | Strategy::Sequential => {
                     Open::Depth(vec![0], bounded.then(DiveBound::default))
                 }
                 Strategy::BestFirst | Strategy::Portfolio => {
@@ -577,16 +599,48 @@ impl<'m> Search<'m> {
     }
 
     /// Its work so far: its plan's ([`PartialPlan::work`]) plus
-    /// [`EXPANSION_WORK`] per expansion.
+    /// [`EXPANSION_WORK`] per expansion, plus its forward search's.
     fn work(&self) -> u64 {
-        self.plan.work() + EXPANSION_WORK * self.expansions
+        let forward = self
+            .forward
+            .as_ref()
+            .map_or(self.forward_work, ForwardSearch::work);
+        self.plan.work() + EXPANSION_WORK * self.expansions + forward
+    }
+
+    /// One expansion of the forward search; once it has found a plan, the
+    /// plan lifted into the root (or the search idle).
+    fn step_forward(&mut self, stats: &mut SearchStats) {
+        let Some(forward) = &mut self.forward else {
+            return;
+        };
+        let found = forward.step();
+        stats.nodes_expanded += 1;
+        match found {
+            ForwardStep::Open => return,
+            ForwardStep::Exhausted => self.idle = true,
+            ForwardStep::Found(steps) => self.idle = self.plan.lift(&steps).is_err(),
+        }
+        self.forward_work = forward.work();
+        self.forward = None;
     }
 
     /// Expands the next open node; on [`Step::Solved`] the plan is the
     /// solution's.
     fn step(&mut self, stats: &mut SearchStats, last_flaws: &mut u64, depth: &mut u64) -> Step {
+        if self.forward.is_some() {
+            self.step_forward(stats);
+            return Step::Open;
+        }
+        if self.idle {
+            return Step::Open;
+        }
         let Some(id) = self.open.pop() else {
-            return Step::Exhausted;
+            if self.proves_unsolvable {
+                return Step::Exhausted;
+            }
+            self.idle = true;
+            return Step::Open;
         };
         let plan = &mut self.plan;
         if !goto(
@@ -704,6 +758,12 @@ struct Member {
     /// 2.5 times as long per node, and the portfolio did not solve that
     /// problem in 70 s (45.6 s without).
     drops_dead_children: bool,
+    /// Before its own search, a forward search over the ground actions
+    /// finds a sequential plan and lifts it into its root
+    /// ([`crate::sequential`]); then it searches from there (finding the
+    /// lifted plan a solution at once, unless its STNU is not
+    /// controllable). It never proves a problem unsolvable.
+    sequential: bool,
 }
 
 impl Member {
@@ -716,6 +776,17 @@ impl Member {
             weight: None,
             turn: None,
             drops_dead_children: false,
+            sequential: false,
+        }
+    }
+
+    /// The search seeded by a sequential plan ([`Member::sequential`]), a
+    /// dive from the lifted plan.
+    fn sequential() -> Member {
+        Member {
+            sequential: true,
+            turn: Some(8 * SLICE),
+            ..Member::new(Strategy::DepthFirst, Ranking::HAdd, FlawOrder::DEFAULT)
         }
     }
 
@@ -1088,16 +1159,22 @@ fn members(config: &PlannerConfig, hierarchical: bool, entirely: bool) -> Vec<Me
                     ..Member::weighted(Ranking::HAdd, 1)
                 },
                 Member::weighted(Ranking::OpenFlaws, 2),
+                Member::sequential(),
             ]
         };
     }
     if config.strategy == Strategy::FrontToBack {
         return vec![Member::front_to_back()];
     }
+    if config.strategy == Strategy::Sequential {
+        return vec![Member::sequential()];
+    }
     let strategies: &[Strategy] = match config.strategy {
         Strategy::Portfolio => &[Strategy::BestFirst, Strategy::DepthFirst],
         Strategy::BestFirst => &[Strategy::BestFirst],
-        Strategy::DepthFirst | Strategy::FrontToBack => &[Strategy::DepthFirst],
+        Strategy::DepthFirst | Strategy::FrontToBack | Strategy::Sequential => {
+            &[Strategy::DepthFirst]
+        }
     };
     let rankings: &[Ranking] = match config.ranking {
         Ranking::Portfolio => &[Ranking::HAdd, Ranking::OpenFlaws],
@@ -1166,7 +1243,14 @@ pub fn plan(
                 stats: finish(stats),
             });
         }
-        while searches[current].work() >= searches[current].allowance {
+        if searches.iter().all(|s| s.idle) {
+            // Only searches that make no claim were left, and they gave up.
+            return Ok(Outcome::LimitReached {
+                stats: finish(stats),
+            });
+        }
+        // An idle search is passed over (some search is not idle).
+        while searches[current].idle || searches[current].work() >= searches[current].allowance {
             current = (current + 1) % searches.len();
             searches[current].allowance += searches[current].slice;
         }

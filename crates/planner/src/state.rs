@@ -561,6 +561,11 @@ impl<'m> Prepared<'m> {
         }
     }
 
+    /// Per action template, the domains of its chronicle's variables.
+    pub(crate) fn action_domains(&self) -> &[Vec<Domain>] {
+        &self.action_domains
+    }
+
     pub(crate) fn template_domains(&self, t: Template) -> &[Domain] {
         match t {
             Template::Action(a) => &self.action_domains[a.index()],
@@ -1158,7 +1163,9 @@ impl<'m> PartialPlan<'m> {
         Ok(())
     }
 
-    fn delay_bounds(&self, d: Delay) -> (Option<i64>, Option<i64>) {
+    /// The least and greatest values of delay `d` (a variable's, plus its
+    /// offset, over its domain's integers).
+    pub(crate) fn delay_bounds(&self, d: Delay) -> (Option<i64>, Option<i64>) {
         match d {
             Delay::Const(k) => (Some(k), Some(k)),
             Delay::Var { var, plus } => {

@@ -262,37 +262,11 @@ fn an_unannotated_subtask_may_lie_before_its_action() {
     assert!(ask.end < travel.start, "{plan:#?}");
 }
 
-/// Required concurrency: the bomb is accessible only while it is lifted,
-/// the lift needs the defusing to have begun one unit after its start and
-/// to be over one unit before its end. A non-temporal relaxation finds
-/// `defused` unreachable (lift needs defusing, which needs the lift).
-const DEFUSE: &str = "
-type Agent;
-predicate accessible();
-predicate defusing();
-predicate defused();
-action lift(Agent a) {
-  duration := 20;
-  [start, start+1] accessible == false :-> true;
-  [start+1] defusing == true;
-  [end-1, end] accessible == true :-> false;
-  [end-1] defused == true;
-};
-action defuse(Agent a) {
-  duration := 10;
-  [start] defusing := true;
-  [all] accessible == true;
-  [end] defused := true;
-  [end] defusing := false;
-};
-instance Agent a1, a2;
-[start] { accessible := false; defusing := false; defused := false; };
-[40] defused == true;
-";
-
+/// Required concurrency ([`common::DEFUSE`]): a non-temporal relaxation
+/// finds `defused` unreachable (lift needs defusing, which needs the lift).
 #[test]
 fn required_concurrency_is_planned() {
-    let m = model(DEFUSE);
+    let m = model(common::DEFUSE);
     let plan = solve(&m, &config());
     let lift = plan.actions.iter().find(|a| a.name == "lift").unwrap();
     let defuse = plan.actions.iter().find(|a| a.name == "defuse").unwrap();

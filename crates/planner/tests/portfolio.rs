@@ -200,7 +200,8 @@ fn the_portfolio_of_a_flat_problem_has_a_dive_that_does_not_defer_threats() {
     // unbound arguments at once solves it in about 200 nodes; the searches
     // that defer them do not within 50 000 (measured in release, 8 s each).
     // The portfolio, where the four best-first searches do most expansions,
-    // solves it in 13 552 (14 263 in session 20; 10 835 in session 19,
+    // solves it in 13 244 (13 552 before session 27 gave it a tenth
+    // search, idle here; 14 263 in session 20; 10 835 in session 19,
     // before the STN's work counted its remembered queries).
     assert!(portfolio_solves(
         "satellite_ipc4_timewindows",
@@ -215,7 +216,9 @@ fn the_portfolio_of_a_flat_problem_has_a_best_first_search_of_weight_one() {
     // blocks_ipc2 p05-1: open flaws at weight 1 solves it alone in 4 025
     // nodes; best-first at the default weight 3 does not within 100 000
     // nodes with either ranking (measured in release), and the portfolio
-    // solves it in 2 699 (2 731 in session 20, 16 391 in session 19).
+    // solves it in 941 since session 27, where its sequential search solves
+    // it at its first turn (2 699 before, 2 731 in session 20, 16 391 in
+    // session 19).
     let (best_first, portfolio) = best_first_and_portfolio(
         (
             "blocks_ipc2",
@@ -233,7 +236,8 @@ fn the_portfolio_of_a_flat_problem_has_a_best_first_search_of_weight_one() {
 fn the_portfolio_of_a_flat_problem_has_a_search_that_ranks_goals_by_time() {
     // satellite_ipc4_timewindows p05: h_add best-first with open goals
     // ranked by the earliest time they are needed solves it alone in
-    // 0.03 s, on quarter turns in the portfolio in 4 630 nodes (4 694 in
+    // 0.03 s, on quarter turns in the portfolio in 4 663 nodes (4 630
+    // before session 27's tenth search, idle here; 4 694 in
     // session 20, 10 384 in session 19); no other
     // search of the portfolio does in 8 s, and the portfolio without it
     // did not within 138 000 nodes (measured in release).

@@ -71,7 +71,9 @@ enum StrategyArg {
     Dfs,
     /// FAPE's search of an entirely hierarchical problem: a dive that refines the flaw about the earliest time first and supports open goals by causal links or by committing them to open tasks, never by inserting a motivated action (the ranking is ignored).
     FrontToBack,
-    /// Both, in interleaved searches; the first answer wins (with both rankings: when the problem has tasks, the searches are h_add best-first in the usual flaw order, open-flaws best-first with open goals ranked with the tasks by time, h_add best-first with open goals before tasks and tasks at their ground cost, the h_add dive (when every action is motivated, the front-to-back search instead), a bounded dive that links open goals before refining tasks without waiting for the tasks that may support a goal, h_add best-first counting resolvers exactly by applying each candidate, and two h_add best-first searches whose goals wait only for the tasks that may change their ground state variable, the second with open goals first by abstraction level, and, when every action is motivated, the front-to-back search again as a bounded dive (plans of growing size) with goals before threats; when it has none, the searches are h_add best-first at weight 3, then, with open goals before threats by abstraction level, open flaws at weights 1 and 2, h_add at weight 1, the h_add dive, a dive that separates every threat at once and h_add best-first at weight 3, then h_add at weight 1 counting resolvers exactly and open flaws at weight 2).
+    /// A greedy forward search over the ground actions, one at a time, whose sequential plan is lifted into a partial-order plan (flat problems with an initial state and final goals only; when it finds no plan, the answer is exit 3, never a proof).
+    Sequential,
+    /// Both, in interleaved searches; the first answer wins (with both rankings: when the problem has tasks, the searches are h_add best-first in the usual flaw order, open-flaws best-first with open goals ranked with the tasks by time, h_add best-first with open goals before tasks and tasks at their ground cost, the h_add dive (when every action is motivated, the front-to-back search instead), a bounded dive that links open goals before refining tasks without waiting for the tasks that may support a goal, h_add best-first counting resolvers exactly by applying each candidate, and two h_add best-first searches whose goals wait only for the tasks that may change their ground state variable, the second with open goals first by abstraction level, and, when every action is motivated, the front-to-back search again as a bounded dive (plans of growing size) with goals before threats; when it has none, the searches are h_add best-first at weight 3, then, with open goals before threats by abstraction level, open flaws at weights 1 and 2, h_add at weight 1, the h_add dive, a dive that separates every threat at once and h_add best-first at weight 3, then h_add at weight 1 counting resolvers exactly, open flaws at weight 2 and the sequential search).
     Portfolio,
 }
 
@@ -113,6 +115,7 @@ pub fn run(args: Args) -> ExitCode {
             StrategyArg::BestFirst => Strategy::BestFirst,
             StrategyArg::Dfs => Strategy::DepthFirst,
             StrategyArg::FrontToBack => Strategy::FrontToBack,
+            StrategyArg::Sequential => Strategy::Sequential,
             StrategyArg::Portfolio => Strategy::Portfolio,
         },
         controllability: match args.controllability {

@@ -292,3 +292,30 @@ pub fn primitives(plan: &Plan) -> Vec<String> {
         })
         .collect()
 }
+
+/// Required concurrency: the bomb is accessible only while it is lifted,
+/// the lift needs the defusing to have begun one unit after its start and
+/// to be over one unit before its end.
+pub const DEFUSE: &str = "
+type Agent;
+predicate accessible();
+predicate defusing();
+predicate defused();
+action lift(Agent a) {
+  duration := 20;
+  [start, start+1] accessible == false :-> true;
+  [start+1] defusing == true;
+  [end-1, end] accessible == true :-> false;
+  [end-1] defused == true;
+};
+action defuse(Agent a) {
+  duration := 10;
+  [start] defusing := true;
+  [all] accessible == true;
+  [end] defused := true;
+  [end] defusing := false;
+};
+instance Agent a1, a2;
+[start] { accessible := false; defusing := false; defused := false; };
+[40] defused == true;
+";
