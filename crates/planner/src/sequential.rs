@@ -19,8 +19,9 @@
 //! any other (the search accepts it only when it has no flaw left and its
 //! STNU is controllable); the sequence only chose its resolvers. A
 //! sequence that the temporal semantics reject (required concurrency,
-//! timed events, deadlines) fails to lift, and the search that asked for
-//! it gives up without any claim about the problem.
+//! timed events, deadlines that even its partial order misses) fails to
+//! lift, and the search that asked for it gives up without any claim about
+//! the problem.
 
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap, HashSet};
@@ -635,23 +636,35 @@ impl PartialPlan<'_> {
         }
         self.close()?;
         // The sequence's schedule: each action one instant after the
-        // previous one's end; the links follow from it.
-        self.push();
-        let scaffold: Result<(), Dead> = starts.windows(2).try_for_each(|w| {
-            let (a, b) = (&self.instances[w[0]], &self.instances[w[1]]);
-            let c = Constraint::before(chronicle::Time::at(a.end), chronicle::Time::at(b.start));
-            self.add_constraint(&c)
-        });
-        let found = scaffold.and_then(|()| {
-            self.close()?;
-            let schedule: Vec<i64> = (0..self.stn_of.len())
-                .map(|t| self.stn.earliest(self.stn_of[t]).ok_or(Dead))
-                .collect::<Result<_, _>>()?;
-            let links = self.establishers(&schedule)?;
-            Ok((schedule, links))
-        });
-        self.undo();
-        let (schedule, links) = found?;
+        // previous one's end, its own timepoints at their least offsets
+        // from its start (the instances are not yet ordered, so their
+        // earliest times are those offsets), φ0's start at 0 and φ0's
+        // other timepoints after the last action: the goals hold in the
+        // sequence's final state, and whether they do so by their times is
+        // the network's to say once the links are in.
+        let n = self.stn_of.len();
+        let after = |plan: &Self, t: chronicle::TimepointId| {
+            plan.stn.earliest(plan.stn_of[t.index()]).ok_or(Dead)
+        };
+        let mut schedule = vec![0; n];
+        let mut base = 0;
+        let mut placed = vec![false; n];
+        for &k in &starts {
+            let inst = &self.instances[k];
+            let start = after(self, inst.start)?;
+            for &t in &inst.renaming.timepoints {
+                schedule[t.index()] = base + after(self, t)? - start;
+                placed[t.index()] = true;
+            }
+            base = schedule[inst.end.index()] + 1;
+        }
+        let origin = self.chronicle.start.index();
+        for t in 0..n {
+            if !placed[t] && t != origin {
+                schedule[t] = base;
+            }
+        }
+        let links = self.establishers(&schedule)?;
         for (supporter, supported) in links {
             self.link(supporter, supported)?;
         }
@@ -685,7 +698,8 @@ impl PartialPlan<'_> {
 
     /// For each assertion that needs support, the latest change (or a
     /// priori assertion) of its ground state variable available by its
-    /// start in `schedule`; `Err` when that one gives another value.
+    /// start in `schedule` (for a goal of φ0, the latest of all); `Err`
+    /// when that one gives another value.
     fn establishers(&self, schedule: &[i64]) -> Result<Vec<(usize, usize)>, Dead> {
         let at = |t: chronicle::Time| schedule[t.timepoint.index()] + t.offset;
         let keys: Vec<Option<(usize, Vec<u32>)>> = (0..self.assertions.len())
@@ -698,7 +712,12 @@ impl PartialPlan<'_> {
             }
             let key = keys[i].as_ref().ok_or(Dead)?;
             let needed = a.assertion.start_value().ok_or(Dead)?;
-            let start = at(a.assertion.start);
+            // A goal of φ0 holds in the sequence's final state, whatever
+            // its time.
+            let start = match a.owner {
+                Some(_) => at(a.assertion.start),
+                None => i64::MAX,
+            };
             let supporter = (0..self.assertions.len())
                 .filter(|&j| j != i && keys[j].as_ref() == Some(key))
                 .filter(|&j| {
@@ -858,6 +877,28 @@ mod tests {
                 ("go(r2, a, b)".to_string(), 0),
             ]
         );
+    }
+
+    /// Deadlines that the sequence, one action after another (32 time
+    /// units), misses and its lifted plan, whose two robots move side by
+    /// side, meets: the goals hold in the sequence's final state, and the
+    /// network places them by their times.
+    #[test]
+    fn a_sequence_too_slow_for_its_deadlines_lifts_into_a_plan_that_meets_them() {
+        let timed = LINE
+            .replace("[end] r1.at == c;", "[20] r1.at == c;")
+            .replace("[end] r2.at == b;", "[20] r2.at == b;");
+        let m = model(&timed);
+        let mut plan = root(&m);
+        let steps = sequence(&plan).expect("a sequence");
+        plan.lift(&steps).expect("the sequence lifts");
+        assert!(plan.flaws().is_empty());
+        let ends: Vec<i64> = plan
+            .instances()
+            .iter()
+            .map(|inst| plan.window(chronicle::Time::at(inst.end)).0.unwrap())
+            .collect();
+        assert!(ends.iter().all(|&e| e <= 20), "{ends:?}");
     }
 
     /// A goal no road leads to is unreachable even relaxed: nothing is
