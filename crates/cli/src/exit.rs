@@ -8,7 +8,8 @@ pub const OK: u8 = 0;
 pub const FAILED: u8 = 1;
 /// Usage or I/O problem, or input that cannot be read at all; for `plan` and `validate`, any input error.
 pub const USAGE: u8 = 2;
-/// A search limit (time or nodes) was reached without an answer.
+/// A search limit (time or nodes) was reached without an answer, or a
+/// search that proves nothing (`--strategy sequential`) gave up.
 pub const LIMIT: u8 = 3;
 
 pub fn code(c: u8) -> ExitCode {

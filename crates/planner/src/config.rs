@@ -181,7 +181,8 @@ pub enum Outcome {
         /// Figures of the search.
         stats: SearchStats,
     },
-    /// The time or node limit was reached first.
+    /// The time or node limit was reached first, or every search left was
+    /// one that proves nothing ([`Strategy::Sequential`]) and it gave up.
     LimitReached {
         /// Figures of the search.
         stats: SearchStats,
