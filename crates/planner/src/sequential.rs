@@ -39,6 +39,10 @@ const UNKNOWN: u32 = u32::MAX;
 /// The most nodes the forward search keeps; beyond it, it gives up.
 const MAX_NODES: usize = 2_000_000;
 
+/// The most open entries (32 bytes each) it keeps: with many applicable
+/// actions per state the queues outgrow the nodes.
+const MAX_OPEN: usize = 30_000_000;
+
 /// The expansions the preferred queue gets in a row each time the
 /// heuristic reaches a new least value (Richter & Helmert's boost).
 const PREFERRED_BOOST: u32 = 1_000;
@@ -348,7 +352,8 @@ pub(crate) enum ForwardStep {
     /// A sequence of ground actions reaching the goals: each one's action
     /// and the values of its chronicle's variables.
     Found(Vec<(ActionId, Vec<u32>)>),
-    /// No state is left (or the node cap was reached): no sequential plan.
+    /// No state is left (or a cap on nodes or open entries was reached): no
+    /// sequential plan found.
     Exhausted,
 }
 
@@ -416,7 +421,7 @@ impl ForwardSearch {
 
     /// Expands the next open entry.
     pub(crate) fn step(&mut self) -> ForwardStep {
-        if self.nodes.len() >= MAX_NODES {
+        if self.nodes.len() >= MAX_NODES || self.regular.len() + self.preferred.len() >= MAX_OPEN {
             return ForwardStep::Exhausted;
         }
         let take_preferred = !self.preferred.is_empty() && (self.boost > 0 || self.turn);
