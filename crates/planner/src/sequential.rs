@@ -56,8 +56,6 @@ struct GroundStep {
     values: Vec<u32>,
     /// Condition fluents (indices into [`SequentialProblem::fluents`]).
     conditions: Vec<u32>,
-    /// Effect fluents.
-    effects: Vec<u32>,
 }
 
 /// A flat problem as a sequential planning problem over ground state
@@ -71,7 +69,8 @@ pub(crate) struct SequentialProblem {
     fluent_of: HashMap<(u32, u32), u32>,
     /// Per fluent: the steps that have it as a condition.
     consumers: Lists,
-    /// Per step: its effect fluents (the relaxation's copy, contiguous).
+    /// Per step: its effect fluents (contiguous: the relaxation reads them
+    /// for every step it reaches).
     step_effects: Lists,
     /// Per step: the number of its conditions.
     condition_counts: Vec<u32>,
@@ -83,8 +82,6 @@ pub(crate) struct SequentialProblem {
     goals: Vec<u32>,
     /// Per fluent: whether it is a goal.
     is_goal: Vec<bool>,
-    /// The number of distinct goal fluents.
-    goal_count: usize,
 }
 
 impl SequentialProblem {
@@ -139,6 +136,7 @@ impl SequentialProblem {
         }
         // Ground actions, among the reachable groundings when known.
         let mut steps = Vec::new();
+        let mut effects_of: Vec<Vec<u32>> = Vec::new();
         let mut budget = Budget::full();
         let action_domains = prep.action_domains();
         for (i, groundings) in
@@ -206,8 +204,8 @@ impl SequentialProblem {
                         action: id,
                         values,
                         conditions,
-                        effects,
                     });
+                    effects_of.push(effects);
                 }
             }
         }
@@ -233,7 +231,7 @@ impl SequentialProblem {
         for &g in &goals {
             is_goal[g as usize] = true;
         }
-        let step_effects = Lists::new(steps.iter().map(|s| &s.effects));
+        let step_effects = Lists::new(&effects_of);
         let condition_counts = steps.iter().map(|s| s.conditions.len() as u32).collect();
         Some(SequentialProblem {
             steps,
@@ -245,7 +243,6 @@ impl SequentialProblem {
             first_condition,
             unconditional,
             initial: state,
-            goal_count: goals.len(),
             goals,
             is_goal,
         })
@@ -260,12 +257,9 @@ impl SequentialProblem {
         for (i, &s) in steps.iter().enumerate() {
             let step = &self.steps[s as usize];
             if i == k || !step.conditions.iter().all(|&f| self.holds(&state, f)) {
-                if i < k {
-                    return None;
-                }
                 continue;
             }
-            for &f in &step.effects {
+            for &f in self.step_effects.get(s) {
                 let (var, value) = self.fluents[f as usize];
                 state[var as usize] = value;
             }
@@ -437,7 +431,7 @@ impl ForwardSearch {
         };
         self.operations += 1;
         let mut state = self.nodes[parent as usize].state.to_vec();
-        for &f in &self.problem.steps[step as usize].effects {
+        for &f in self.problem.step_effects.get(step) {
             let (var, value) = self.problem.fluents[f as usize];
             state[var as usize] = value;
         }
@@ -569,7 +563,7 @@ impl ForwardSearch {
         }
         // Each fluent is popped once at its final cost (it is pushed only
         // when its cost goes down).
-        let mut goals_left = p.goal_count;
+        let mut goals_left = p.goals.len();
         while let Some(Reverse((c, f))) = heap.pop() {
             ops += 1;
             if c > r.cost[f as usize] {
@@ -630,14 +624,14 @@ impl PartialPlan<'_> {
     /// disjunct the sequence's schedule satisfies. `Err` when the sequence
     /// does not fit the temporal model; the plan is then unusable.
     pub(crate) fn lift(&mut self, steps: &[(ActionId, Vec<u32>)]) -> Result<(), Dead> {
-        let mut starts = Vec::with_capacity(steps.len());
+        let mut instances = Vec::with_capacity(steps.len());
         for (action, values) in steps {
             let k = self.instantiate(Template::Action(*action), None, None, None)?;
             let renaming = self.instances[k].renaming.variables.clone();
             for (v, &x) in renaming.iter().zip(values) {
                 self.bind(v.index() as u32, x)?;
             }
-            starts.push(k);
+            instances.push(k);
         }
         self.close()?;
         // The sequence's schedule: each action one instant after the
@@ -654,7 +648,7 @@ impl PartialPlan<'_> {
         let mut schedule = vec![0; n];
         let mut base = 0;
         let mut placed = vec![false; n];
-        for &k in &starts {
+        for &k in &instances {
             let inst = &self.instances[k];
             let start = after(self, inst.start)?;
             for &t in &inst.renaming.timepoints {
