@@ -650,7 +650,8 @@ pub(crate) struct Contingent {
 }
 
 /// A temporal constraint whose bound depends on an integer variable: posted
-/// relaxed (by the extreme values of the domain), then exactly once bound.
+/// relaxed (by the extreme values of the domain), again as the domain
+/// narrows, then exactly once bound.
 #[derive(Clone, Copy, Debug)]
 struct VariableDelay {
     from: TimepointId,
@@ -1403,33 +1404,98 @@ impl<'m> PartialPlan<'m> {
     /// Propagates the binding network, filters the open goals by the
     /// supporters they may still get (downward-only refinement,
     /// [`PartialPlan::filter_goals_by_supporters`]), posts exact delays of
-    /// bound delay variables and, unless controllability is ignored, rejects a plan whose
-    /// STN squeezes a contingent duration (pseudo-controllability).
+    /// bound delay variables, narrows the others' domains to what the STN
+    /// allows ([`PartialPlan::narrow_delay`]) and posts the tighter bounds,
+    /// to a fixpoint of the two networks, and, unless controllability is
+    /// ignored, rejects a plan whose STN squeezes a contingent duration
+    /// (pseudo-controllability).
     pub(crate) fn close(&mut self) -> Result<(), Dead> {
-        self.bindings.propagate()?;
-        self.filter_goals_by_supporters()?;
-        for i in 0..self.delays.len() {
-            if self.delay_exact[i] {
-                continue;
-            }
-            let d = self.delays[i];
-            let bound = |x: Option<Delay>, b: &Bindings| {
-                x.and_then(Delay::var)
-                    .is_none_or(|v| b.domain(v.index() as u32).singleton().is_some())
-            };
-            if bound(d.min, &self.bindings) && bound(d.max, &self.bindings) {
-                let lo = d.min.and_then(|x| self.delay_bounds(x).0);
-                let hi = d.max.and_then(|x| self.delay_bounds(x).1);
+        loop {
+            self.bindings.propagate()?;
+            self.filter_goals_by_supporters()?;
+            let mut narrowed = false;
+            for i in 0..self.delays.len() {
+                if self.delay_exact[i] {
+                    continue;
+                }
+                let d = self.delays[i];
+                let bound = |x: Option<Delay>, b: &Bindings| {
+                    x.and_then(Delay::var)
+                        .is_none_or(|v| b.domain(v.index() as u32).singleton().is_some())
+                };
                 let (f, t) = (self.stn_of[d.from.index()], self.stn_of[d.to.index()]);
-                self.add_stn(f, t, lo, hi, d.contingent)?;
-                self.delay_exact[i] = true;
-                self.trail.push(Undo::DelayExact(i));
+                if bound(d.min, &self.bindings) && bound(d.max, &self.bindings) {
+                    let lo = d.min.and_then(|x| self.delay_bounds(x).0);
+                    let hi = d.max.and_then(|x| self.delay_bounds(x).1);
+                    self.add_stn(f, t, lo, hi, d.contingent)?;
+                    self.delay_exact[i] = true;
+                    self.trail.push(Undo::DelayExact(i));
+                } else if !d.contingent && self.narrow_delay(d)? {
+                    let lo = d.min.and_then(|x| self.delay_bounds(x).0);
+                    let hi = d.max.and_then(|x| self.delay_bounds(x).1);
+                    self.add_stn(f, t, lo, hi, false)?;
+                    narrowed = true;
+                }
+            }
+            if !narrowed {
+                break;
             }
         }
         if self.controllability != Controllability::None && !self.pseudo_controllable() {
             return Err(Dead);
         }
         Ok(())
+    }
+
+    /// Narrows the domains of a requirement's delay variables to the
+    /// values the STN allows (bounds consistency): a lower bound `x + plus`
+    /// above the greatest `to − from` the network allows, or an upper bound
+    /// below the least, is removed, the extreme values first until one is
+    /// allowed (a contingent duration is not narrowed: its values are
+    /// nature's, and a network that excludes one squeezes it). Whether a
+    /// domain changed.
+    fn narrow_delay(&mut self, d: VariableDelay) -> Result<bool, Dead> {
+        let (f, t) = (self.stn_of[d.from.index()], self.stn_of[d.to.index()]);
+        let mut narrowed = false;
+        for (delay, upper) in [(d.min, false), (d.max, true)] {
+            let Some(Delay::Var { var, plus }) = delay else {
+                continue;
+            };
+            let v = var.index() as u32;
+            let mut values: Vec<(i64, u32)> = self
+                .bindings
+                .domain(v)
+                .iter()
+                .filter_map(|i| self.prep.values.universe.int(i).map(|x| (x, i)))
+                .collect();
+            // A lower bound is tried greatest first, an upper bound least first.
+            if !upper {
+                values.reverse();
+            }
+            let mut excluded = Vec::new();
+            for &(x, i) in &values {
+                let allowed = if upper {
+                    // `to − from ≤ x + plus` is allowed unless `to − from ≥ x + plus + 1` is implied.
+                    !self.stn.within(t, f, -(x + plus) - 1)
+                } else {
+                    !self.stn.within(f, t, x + plus - 1)
+                };
+                if allowed {
+                    break;
+                }
+                excluded.push(i);
+            }
+            if excluded.is_empty() {
+                continue;
+            }
+            let mut allowed = self.bindings.domain(v).clone();
+            for i in excluded {
+                allowed.remove(i);
+            }
+            self.bindings.restrict(v, &allowed)?;
+            narrowed = true;
+        }
+        Ok(narrowed)
     }
 
     /// Whether no contingent duration is squeezed by the STN: for each link
@@ -1690,6 +1756,7 @@ pub(crate) struct Imported {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Flaw;
     use crate::flaws::tests::model;
 
     /// `tour` takes one `go` or two, `walk` one `go` or a `go` and a `walk`
@@ -1759,5 +1826,44 @@ mod tests {
         assert_eq!(prep.task_change_delays[task("mark")][done], Some(1));
         assert_eq!(prep.task_change_delays[task("tidy")][done], Some(11));
         assert_eq!(prep.task_change_delays[task("tour")][done], None);
+    }
+
+    /// `fire(k)` lasts `fireTime(k)`: 8 in the small kiln, 20 in the big
+    /// one; φ0 bakes for 15 inside a fire of a kiln it does not name.
+    const KILNS: &str = "
+        type Kiln;
+        instance Kiln small, big;
+        constant integer fireTime(Kiln k);
+        fireTime(small) := 8;
+        fireTime(big) := 20;
+        action fire(Kiln k) { motivated; duration := fireTime(k); };
+        action bake() { motivated; duration := 15; };
+        constant Kiln k;
+        [all] contains f : fire(k);
+        [start(f), end(f)] contains bake();
+    ";
+
+    /// Once the fire's task is refined, the STN makes the fire last at
+    /// least 15 (the bake's task, unrefined, at least its refinement's
+    /// 15): the duration's variable loses 8, and the binding network the
+    /// small kiln, before any binding is chosen (without this narrowing,
+    /// `k` stayed open until the search tried `small` and failed deep
+    /// below: tms-hier p06, 51 s instead of 3). Undone, both come back.
+    #[test]
+    fn a_duration_the_network_excludes_leaves_its_variable() {
+        let m = model(KILNS);
+        let mut plan = PartialPlan::new(&m, Controllability::Dynamic)
+            .expect("supported")
+            .expect("consistent");
+        let k = plan.problem_var(0);
+        let object =
+            |name: &str| chronicle::Value::Object(m.object_by_name(name).expect("an object"));
+        assert_eq!(plan.domain(k), vec![object("small"), object("big")]);
+        let fire = plan.resolvers(&Flaw::UnrefinedTask(0));
+        assert_eq!(fire.len(), 1, "{fire:?}");
+        assert!(plan.apply(&fire[0]));
+        assert_eq!(plan.domain(k), vec![object("big")]);
+        assert!(plan.undo());
+        assert_eq!(plan.domain(k), vec![object("small"), object("big")]);
     }
 }

@@ -179,14 +179,20 @@ fn the_portfolio_of_a_task_network_gives_its_exact_counts_search_full_turns() {
 
 #[test]
 fn the_portfolio_of_a_task_network_ranks_goals_with_tasks_by_time_in_one_search() {
-    // tms-hier p05: the portfolio, whose second search ranks open goals
-    // with the unrefined tasks by the earliest time each is needed, solves
-    // it in 14 110 nodes (session 26; 14 501 in sessions 24 and 25; 14 494 in session 23, 14 190 in session 22, 10 278 in session 20, 6 877 in session 19; that
-    // search alone in 1 288); best-first in the usual flaw order, h_add and
-    // open flaws interleaved, does not within 20 000, nor either alone
-    // within 8 000 (measured in release).
+    // saphari brackets.2: the portfolio, whose second search ranks open
+    // goals with the unrefined tasks by the earliest time each is needed,
+    // solves it in 4 637 nodes (that search alone in 1 247); best-first in
+    // the usual flaw order, h_add and open flaws interleaved, does not
+    // within 20 000, nor either alone (session 28, measured in release).
+    // Until session 28 this test planned tms-hier p05, which best-first
+    // now solves in 1 678 nodes: the STN narrows the kilns a fire's
+    // duration allows.
     let (best_first, portfolio) = best_first_and_portfolio(
-        ("tms-hier", "tmshier.dom.anml", "tmshier.p05.pb.anml"),
+        (
+            "saphari-brackets",
+            "brackets.dom.anml",
+            "brackets.2.pb.anml",
+        ),
         Ranking::Portfolio,
         20_000,
     );
