@@ -24,10 +24,11 @@
 //! the problem.
 
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::collections::BinaryHeap;
 use std::rc::Rc;
 
 use chronicle::{ActionId, Constraint, Term};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 
 use crate::Flaw;
 use crate::heuristic::{Budget, primitive_groundings};
@@ -99,8 +100,8 @@ impl SequentialProblem {
         {
             return None;
         }
-        let mut variables: HashMap<(usize, Vec<u32>), u32> = HashMap::new();
-        let mut fluent_of: HashMap<(u32, u32), u32> = HashMap::new();
+        let mut variables: HashMap<(usize, Vec<u32>), u32> = HashMap::default();
+        let mut fluent_of: HashMap<(u32, u32), u32> = HashMap::default();
         let mut fluents: Vec<(u32, u32)> = Vec::new();
         let mut variable = |sv: usize, args: Vec<u32>| -> u32 {
             let n = variables.len() as u32;
@@ -351,9 +352,18 @@ pub(crate) enum ForwardStep {
     Exhausted,
 }
 
+/// The greatest h_add cost the relaxation tells apart (more saturates):
+/// costs index its bucket queue, and sums of costs may grow exponentially
+/// with the depth of conjunctive conditions.
+const MAX_RELAXED_COST: u64 = 1 << 16;
+
 /// Scratch space of the FF heuristic, reused across evaluations.
 #[derive(Debug, Default)]
 struct Relaxation {
+    /// Dial's bucket queue of the relaxation: `buckets[c]` the fluents
+    /// reached at cost `c` (costs are integers, each popped cost at least
+    /// the previous one).
+    buckets: Vec<Vec<u32>>,
     cost: Vec<u64>,
     best: Vec<u32>,
     unmet: Vec<u32>,
@@ -386,7 +396,7 @@ impl ForwardSearch {
         let mut search = ForwardSearch {
             problem,
             nodes: Vec::new(),
-            seen: HashSet::new(),
+            seen: HashSet::default(),
             regular: BinaryHeap::new(),
             preferred: BinaryHeap::new(),
             pushed: 0,
@@ -406,11 +416,12 @@ impl ForwardSearch {
         search
     }
 
-    /// Elementary operations (heap operations, conditions checked, fluents
-    /// relaxed): about 20 ns each, a quarter of a unit of
-    /// [`PartialPlan::work`].
+    /// The work done, in units of [`PartialPlan::work`] (68 to 87 ns):
+    /// elementary operations (queue operations, conditions checked, fluents
+    /// relaxed) take 6.4 to 7.4 ns each (driverlog p03 and p05 alone,
+    /// session 28), so eleven make a unit.
     pub(crate) fn work(&self) -> u64 {
-        self.operations / 4
+        self.operations / 11
     }
 
     /// Expands the next open entry.
@@ -542,47 +553,71 @@ impl ForwardSearch {
         r.unmet.clear();
         r.unmet.extend_from_slice(&p.condition_counts);
         let mut ops = (nf + ns) as u64 / 8;
-        let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
+        for b in &mut r.buckets {
+            b.clear();
+        }
+        let push = |buckets: &mut Vec<Vec<u32>>, cost: u64, f: u32| {
+            let c = cost.min(MAX_RELAXED_COST) as usize;
+            if buckets.len() <= c {
+                buckets.resize_with(c + 1, Vec::new);
+            }
+            buckets[c].push(f);
+        };
         for var in 0..state.len() {
             if let Some(f) = p.fluent_in(state, var) {
                 r.cost[f as usize] = 0;
-                heap.push(Reverse((0, f)));
+                push(&mut r.buckets, 0, f);
             }
         }
-        let relax = |s: u32, cost: u64, r: &mut Relaxation, heap: &mut BinaryHeap<_>| {
+        let relax = |s: u32, cost: u64, r: &mut Relaxation| {
+            let cost = cost.min(MAX_RELAXED_COST);
             for &e in p.step_effects.get(s) {
                 if cost < r.cost[e as usize] {
                     r.cost[e as usize] = cost;
                     r.best[e as usize] = s;
-                    heap.push(Reverse((cost, e)));
+                    push(&mut r.buckets, cost, e);
                 }
             }
         };
         for &s in &p.unconditional {
-            relax(s, 1, r, &mut heap);
+            relax(s, 1, r);
         }
-        // Each fluent is popped once at its final cost (it is pushed only
-        // when its cost goes down).
+        // Each fluent is taken once at its final cost (it is queued again
+        // only when its cost goes down), the fluents of a cost in index
+        // order as a heap of `(cost, fluent)` would pop them. A cost's
+        // bucket grows while it is taken only at the saturated cost (every
+        // step costs 1 more than its conditions): it is then taken again.
         let mut goals_left = p.goals.len();
-        while let Some(Reverse((c, f))) = heap.pop() {
-            ops += 1;
-            if c > r.cost[f as usize] {
-                continue;
-            }
-            if p.is_goal[f as usize] {
-                goals_left -= 1;
-                if goals_left == 0 {
-                    break;
-                }
-            }
-            for &s in p.consumers.get(f) {
+        let mut c = 0;
+        'relaxation: while c < r.buckets.len() {
+            let mut bucket = std::mem::take(&mut r.buckets[c]);
+            bucket.sort_unstable();
+            for &f in &bucket {
                 ops += 1;
-                let k = s as usize;
-                r.sum[k] = r.sum[k].saturating_add(c);
-                r.unmet[k] -= 1;
-                if r.unmet[k] == 0 {
-                    relax(s, r.sum[k].saturating_add(1), r, &mut heap);
+                if c as u64 > r.cost[f as usize] {
+                    continue;
                 }
+                if p.is_goal[f as usize] {
+                    goals_left -= 1;
+                    if goals_left == 0 {
+                        break 'relaxation;
+                    }
+                }
+                let cost = c as u64;
+                for &s in p.consumers.get(f) {
+                    ops += 1;
+                    let k = s as usize;
+                    r.sum[k] = r.sum[k].saturating_add(cost);
+                    r.unmet[k] -= 1;
+                    if r.unmet[k] == 0 {
+                        relax(s, r.sum[k].saturating_add(1), r);
+                    }
+                }
+            }
+            bucket.clear();
+            if r.buckets[c].is_empty() {
+                r.buckets[c] = bucket;
+                c += 1;
             }
         }
         self.operations += ops;
@@ -593,7 +628,7 @@ impl ForwardSearch {
         r.marked.clear();
         r.marked.resize(ns, false);
         let mut h = 0;
-        let mut helpful = HashSet::new();
+        let mut helpful = HashSet::default();
         let mut todo: Vec<u32> = p.goals.clone();
         r.done.clear();
         r.done.resize(nf, false);
@@ -842,6 +877,45 @@ mod tests {
         let mut got = names(&plan, &steps);
         got.sort();
         assert_eq!(got, ["go(r1, a, b)", "go(r1, b, c)", "go(r2, a, b)"]);
+    }
+
+    /// Level `i` of a ladder needs both fluents of level `i − 1`, so its
+    /// h_add cost is `2^i − 1`: past level 16 the costs saturate at
+    /// [`MAX_RELAXED_COST`], where the relaxation's bucket grows while it is
+    /// taken. The relaxation still reaches the top (its goal), and the
+    /// search climbs: two steps a level but the last.
+    #[test]
+    fn costs_past_the_saturation_still_reach_their_goals() {
+        const LEVELS: usize = 20;
+        let mut text = String::new();
+        for i in 0..=LEVELS {
+            text += &format!("fluent boolean a{i}; fluent boolean b{i};\n");
+            text += &format!("[start] a{i} := {}; [start] b{i} := {};\n", i == 0, i == 0);
+        }
+        for i in 1..=LEVELS {
+            let j = i - 1;
+            for x in ["a", "b"] {
+                text += &format!(
+                    "action up_{x}{i}() {{ duration := 1; [start] a{j} == true; \
+                     [start] b{j} == true; [end] {x}{i} := true; }};\n"
+                );
+            }
+        }
+        text += &format!("[end] a{LEVELS} == true;\n");
+        let m = model(&text);
+        let plan = root(&m);
+        let mut search = ForwardSearch::new(SequentialProblem::new(&plan).expect("sequential"));
+        let state = Rc::clone(&search.nodes[0].state);
+        let (h, _) = search.ff(&state).expect("the goal is reachable relaxed");
+        assert_eq!(h, 2 * LEVELS as u64 - 1);
+        let steps = loop {
+            match search.step() {
+                ForwardStep::Open => {}
+                ForwardStep::Found(steps) => break steps,
+                ForwardStep::Exhausted => panic!("the ladder has a sequence"),
+            }
+        };
+        assert_eq!(steps.len(), 2 * LEVELS - 1);
     }
 
     /// The lifted plan keeps only the orderings its causal links and
