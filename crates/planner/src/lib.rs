@@ -9,7 +9,11 @@
 //!   [`chronicle::Chronicle::import`]), causal links, an incremental STN
 //!   ([`stnu::Stn`], undone by its trail) and object variables with finite
 //!   domains kept arc-consistent (`=` by union-find, `≠`, membership, table
-//!   constraints of rigid relations with generalised arc consistency).
+//!   constraints of rigid relations with generalised arc consistency). The
+//!   two networks meet in durations that depend on a variable
+//!   (`duration := fireTime(k)`): the STN holds their bounds over the
+//!   variable's domain, and the domain loses the values the STN excludes
+//!   (bounds consistency, to a fixpoint of both).
 //! - [`Flaw`]s as the seed lists them (unrefined tasks, unsupported
 //!   assertions, conflicting assertions) plus unmotivated actions and, at the
 //!   end, unbound variables (forward checking); their [`Resolver`]s.
