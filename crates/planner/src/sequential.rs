@@ -364,12 +364,27 @@ struct Relaxation {
     /// reached at cost `c` (costs are integers, each popped cost at least
     /// the previous one).
     buckets: Vec<Vec<u32>>,
+    /// One more than the greatest cost queued by the last evaluation: the
+    /// buckets the next one empties first.
+    used: usize,
     cost: Vec<u64>,
     best: Vec<u32>,
     unmet: Vec<u32>,
     sum: Vec<u64>,
     marked: Vec<bool>,
     done: Vec<bool>,
+}
+
+impl Relaxation {
+    /// Queues fluent `f` at `cost` (already saturated).
+    fn queue(&mut self, cost: u64, f: u32) {
+        let c = cost as usize;
+        if self.buckets.len() <= c {
+            self.buckets.resize_with(c + 1, Vec::new);
+        }
+        self.buckets[c].push(f);
+        self.used = self.used.max(c + 1);
+    }
 }
 
 /// Greedy best-first search with deferred evaluation and helpful actions
@@ -553,20 +568,14 @@ impl ForwardSearch {
         r.unmet.clear();
         r.unmet.extend_from_slice(&p.condition_counts);
         let mut ops = (nf + ns) as u64 / 8;
-        for b in &mut r.buckets {
+        for b in &mut r.buckets[..r.used] {
             b.clear();
         }
-        let push = |buckets: &mut Vec<Vec<u32>>, cost: u64, f: u32| {
-            let c = cost.min(MAX_RELAXED_COST) as usize;
-            if buckets.len() <= c {
-                buckets.resize_with(c + 1, Vec::new);
-            }
-            buckets[c].push(f);
-        };
+        r.used = 0;
         for var in 0..state.len() {
             if let Some(f) = p.fluent_in(state, var) {
                 r.cost[f as usize] = 0;
-                push(&mut r.buckets, 0, f);
+                r.queue(0, f);
             }
         }
         let relax = |s: u32, cost: u64, r: &mut Relaxation| {
@@ -575,7 +584,7 @@ impl ForwardSearch {
                 if cost < r.cost[e as usize] {
                     r.cost[e as usize] = cost;
                     r.best[e as usize] = s;
-                    push(&mut r.buckets, cost, e);
+                    r.queue(cost, e);
                 }
             }
         };
@@ -908,13 +917,7 @@ mod tests {
         let state = Rc::clone(&search.nodes[0].state);
         let (h, _) = search.ff(&state).expect("the goal is reachable relaxed");
         assert_eq!(h, 2 * LEVELS as u64 - 1);
-        let steps = loop {
-            match search.step() {
-                ForwardStep::Open => {}
-                ForwardStep::Found(steps) => break steps,
-                ForwardStep::Exhausted => panic!("the ladder has a sequence"),
-            }
-        };
+        let steps = sequence(&plan).expect("the ladder has a sequence");
         assert_eq!(steps.len(), 2 * LEVELS - 1);
     }
 
