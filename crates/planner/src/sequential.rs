@@ -293,13 +293,15 @@ impl SequentialProblem {
         state[var as usize] == value
     }
 
-    /// The fluent a ground state variable has in `state`, if any action or
-    /// goal mentions it.
-    fn fluent_in(&self, state: &[u32], var: usize) -> Option<u32> {
-        let value = state[var];
-        (value != UNKNOWN)
-            .then(|| self.fluent_of.get(&(var as u32, value)).copied())
-            .flatten()
+    /// The fluents that hold in `state`, by ground state variable (those
+    /// of its values that some action or goal mentions).
+    fn present(&self, state: &[u32]) -> Vec<u32> {
+        state
+            .iter()
+            .enumerate()
+            .filter(|&(_, &value)| value != UNKNOWN)
+            .filter_map(|(var, &value)| self.fluent_of.get(&(var as u32, value)).copied())
+            .collect()
     }
 }
 
@@ -502,8 +504,9 @@ impl ForwardSearch {
             .collect()
     }
 
-    /// The steps applicable in `state`, in index order.
-    fn applicable(&mut self, state: &[u32]) -> Vec<u32> {
+    /// The steps applicable in `state`, whose fluents are `present`, in
+    /// index order.
+    fn applicable(&mut self, state: &[u32], present: &[u32]) -> Vec<u32> {
         let p = &self.problem;
         let mut applicable = Vec::new();
         let mut check = |s: u32, ops: &mut u64| {
@@ -517,11 +520,9 @@ impl ForwardSearch {
         for &s in &p.unconditional {
             check(s, &mut ops);
         }
-        for var in 0..state.len() {
-            if let Some(f) = p.fluent_in(state, var) {
-                for &s in &p.first_condition[f as usize] {
-                    check(s, &mut ops);
-                }
+        for &f in present {
+            for &s in &p.first_condition[f as usize] {
+                check(s, &mut ops);
             }
         }
         self.operations += ops;
@@ -534,14 +535,15 @@ impl ForwardSearch {
     /// unreachable from it.
     fn expand_node(&mut self, node: u32) {
         let state = Rc::clone(&self.nodes[node as usize].state);
-        let Some((h, helpful)) = self.ff(&state) else {
+        let present = self.problem.present(&state);
+        let Some((h, helpful)) = self.ff(&present) else {
             return;
         };
         if h < self.best_h {
             self.best_h = h;
             self.boost += PREFERRED_BOOST;
         }
-        for s in self.applicable(&state) {
+        for s in self.applicable(&state, &present) {
             self.pushed += 1;
             let entry = Reverse((h, self.pushed, node, s));
             if helpful.contains(&s) {
@@ -551,11 +553,11 @@ impl ForwardSearch {
         }
     }
 
-    /// The FF heuristic of `state` (the number of actions of a relaxed plan
-    /// read off h_add's best supporters) and the helpful actions (those of
-    /// the relaxed plan applicable in `state`); `None` when some goal is
-    /// unreachable even relaxed.
-    fn ff(&mut self, state: &[u32]) -> Option<(u64, HashSet<u32>)> {
+    /// The FF heuristic of the state whose fluents are `present` (the
+    /// number of actions of a relaxed plan read off h_add's best supporters)
+    /// and the helpful actions (those of the relaxed plan applicable in
+    /// it); `None` when some goal is unreachable even relaxed.
+    fn ff(&mut self, present: &[u32]) -> Option<(u64, HashSet<u32>)> {
         let p = &self.problem;
         let r = &mut self.scratch;
         let (nf, ns) = (p.fluents.len(), p.steps.len());
@@ -572,11 +574,9 @@ impl ForwardSearch {
             b.clear();
         }
         r.used = 0;
-        for var in 0..state.len() {
-            if let Some(f) = p.fluent_in(state, var) {
-                r.cost[f as usize] = 0;
-                r.queue(0, f);
-            }
+        for &f in present {
+            r.cost[f as usize] = 0;
+            r.queue(0, f);
         }
         let relax = |s: u32, cost: u64, r: &mut Relaxation| {
             let cost = cost.min(MAX_RELAXED_COST);
@@ -915,7 +915,8 @@ mod tests {
         let plan = root(&m);
         let mut search = ForwardSearch::new(SequentialProblem::new(&plan).expect("sequential"));
         let state = Rc::clone(&search.nodes[0].state);
-        let (h, _) = search.ff(&state).expect("the goal is reachable relaxed");
+        let present = search.problem.present(&state);
+        let (h, _) = search.ff(&present).expect("the goal is reachable relaxed");
         assert_eq!(h, 2 * LEVELS as u64 - 1);
         let steps = sequence(&plan).expect("the ladder has a sequence");
         assert_eq!(steps.len(), 2 * LEVELS - 1);
