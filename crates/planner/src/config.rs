@@ -149,6 +149,9 @@ pub struct SearchStats {
     /// plan is never copied: decision levels are undone to the common
     /// ancestor, then the resolvers down to the next node are re-applied).
     pub resolvers_replayed: u64,
+    /// Threats separated in place at the node whose expansion found them
+    /// left with one separation (no node of their own).
+    pub forced_separations: u64,
     /// Candidate solutions rejected as not dynamically controllable.
     pub rejected_not_dc: u64,
     /// Wall time in seconds.

@@ -458,19 +458,7 @@ impl PartialPlan<'_> {
         match *flaw {
             Flaw::UnrefinedTask(t) => self.refinements(t),
             Flaw::UnsupportedAssertion(a) => self.supports(a, limit),
-            Flaw::ConflictingAssertions(i, j) => {
-                let disjuncts = self.separations(i, j).unwrap_or_default();
-                // Each atom is checked alone against the current network
-                // (exact for one temporal atom); whether the conjunction
-                // survives propagation is left to `apply`, which measured
-                // three quarters of the time per node on satellite_ipc8 when
-                // it was run here for every threat `select` looks at.
-                disjuncts
-                    .into_iter()
-                    .filter(|d| self.possible(d) && self.temporally_possible(d, u64::MAX))
-                    .map(|constraints| Resolver::Separate { constraints })
-                    .collect()
-            }
+            Flaw::ConflictingAssertions(i, j) => self.separators(i, j).unwrap_or_default(),
             Flaw::UnmotivatedAction(i) => self.motivations(i),
             Flaw::UnboundVariable(v) => self
                 .bindings
@@ -560,6 +548,91 @@ impl PartialPlan<'_> {
         let forced = self.offers_at_most_one(merged.as_deref().unwrap_or(&raw));
         self.current_separations.insert((i, j), (raw, merged));
         forced
+    }
+
+    /// The separations of the threat between assertions `i` and `j` that
+    /// the network still allows, as resolvers; `None` when the pair cannot
+    /// conflict any more. Each atom is checked alone against the current
+    /// network (exact for one temporal atom); whether the conjunction
+    /// survives propagation is left to `apply`, which measured three
+    /// quarters of the time per node on satellite_ipc8 when it was run here
+    /// for every threat `select` looks at.
+    fn separators(&mut self, i: usize, j: usize) -> Option<Vec<Resolver>> {
+        let disjuncts = self.separations(i, j)?;
+        Some(
+            disjuncts
+                .into_iter()
+                .filter(|d| self.possible(d) && self.temporally_possible(d, u64::MAX))
+                .map(|constraints| Resolver::Separate { constraints })
+                .collect(),
+        )
+    }
+
+    /// Separates, each in a decision level of its own, every threat of
+    /// `flaws` between assertions on one ground state variable left with
+    /// exactly one separation, in the listing's order,
+    /// pushing what it applies to `applied`; `false` at a threat left with
+    /// none (or whose one separation fails to propagate): a dead end, with
+    /// what it applied before still applied. A forced separation only
+    /// tightens the plan, so the threats after it are checked in the
+    /// tightened plan, and the result does not depend on the order: a
+    /// threat that an earlier separation made safe had only that
+    /// separation left.
+    ///
+    /// The disjuncts are those the listing found (`conflicts`' store, which
+    /// each separation's decision level would empty): they stay the pair's
+    /// separations as constraints accumulate, merged less than a new
+    /// listing would merge them; a pair an earlier separation made safe
+    /// has its one possible separation entailed, and is passed over.
+    pub(crate) fn separate_forced_threats(
+        &mut self,
+        flaws: &[Flaw],
+        applied: &mut Vec<Resolver>,
+    ) -> bool {
+        let mut listed = std::mem::take(&mut self.current_separations);
+        for f in flaws {
+            let Flaw::ConflictingAssertions(i, j) = *f else {
+                continue;
+            };
+            if !self.same_state_variable(i, j) {
+                continue;
+            }
+            let Some((raw, merged)) = listed
+                .remove(&(i, j))
+                .or_else(|| self.unentailed_separations(i, j))
+            else {
+                continue;
+            };
+            let disjuncts = merged.as_deref().unwrap_or(&raw);
+            // The cheap bounded count first: most threats offer two.
+            if !self.offers_at_most_one(disjuncts) {
+                continue;
+            }
+            let mut separators: Vec<&Vec<Constraint>> = Vec::new();
+            for d in disjuncts {
+                if self.possible(d) && self.temporally_possible(d, u64::MAX) {
+                    separators.push(d);
+                }
+            }
+            let [d] = separators[..] else {
+                if separators.is_empty() {
+                    return false;
+                }
+                continue;
+            };
+            // Made safe by an earlier separation of the pass.
+            if self.entails_all(d) {
+                continue;
+            }
+            let r = Resolver::Separate {
+                constraints: d.clone(),
+            };
+            if !self.apply(&r) {
+                return false;
+            }
+            applied.push(r);
+        }
+        true
     }
 
     /// Whether at most one of `disjuncts` is possible, as far as searches of
@@ -1090,6 +1163,45 @@ pub(crate) mod tests {
             .expect("a corpus model")
     }
 
+    /// Draws of `0..n` (0 when `n` is 0) from a linear congruential
+    /// generator started at `seed`.
+    fn draws(mut seed: u64) -> impl FnMut(usize) -> usize {
+        move |n| {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 33) as usize % n.max(1)
+        }
+    }
+
+    /// φ0's partial plan of a corpus model.
+    fn phi0_of(model: &chronicle::Model) -> PartialPlan<'_> {
+        PartialPlan::new(model, Controllability::Dynamic)
+            .expect("supported")
+            .expect("consistent")
+    }
+
+    /// One step of a random walk: down a child drawn by `draw` (of any
+    /// flaw, by any resolver), or back up a level when that child fails or
+    /// one draw in `back` says so; `false` when no flaw is left.
+    fn random_step(
+        plan: &mut PartialPlan<'_>,
+        draw: &mut impl FnMut(usize) -> usize,
+        back: usize,
+    ) -> bool {
+        let flaws = plan.flaws();
+        let Some(f) = flaws.get(draw(flaws.len())) else {
+            return false;
+        };
+        let rs = plan.resolvers(f);
+        let applied = match rs.get(draw(rs.len())) {
+            Some(r) if draw(back) > 0 => plan.apply(r),
+            _ => false,
+        };
+        if !applied {
+            plan.undo();
+        }
+        true
+    }
+
     /// `conflicts`, which rechecks only the pairs still open at the level
     /// above and those of new assertions, finds the pairs that checking every
     /// pair of a symbol's assertions finds, in the same order, at every node
@@ -1106,16 +1218,10 @@ pub(crate) mod tests {
             ),
         ];
         let (mut checked, mut found) = (0, 0);
-        let mut seed = 11_u64;
-        let mut draw = |n: usize| {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            (seed >> 33) as usize % n.max(1)
-        };
+        let mut draw = draws(11);
         for (folder, domain, problem) in models {
             let model = corpus_model(folder, domain, problem);
-            let mut plan = PartialPlan::new(&model, Controllability::Dynamic)
-                .expect("supported")
-                .expect("consistent");
+            let mut plan = phi0_of(&model);
             for step in 0..120 {
                 let conflicts = plan.conflicts();
                 let n = plan.assertions.len();
@@ -1134,17 +1240,8 @@ pub(crate) mod tests {
                 assert_eq!(conflicts, all, "{problem}, step {step}");
                 checked += 1;
                 found += conflicts.len();
-                let flaws = plan.flaws();
-                let Some(f) = flaws.get(draw(flaws.len())) else {
+                if !random_step(&mut plan, &mut draw, 5) {
                     break;
-                };
-                let rs = plan.resolvers(f);
-                let applied = match rs.get(draw(rs.len())) {
-                    Some(r) if draw(5) > 0 => plan.apply(r),
-                    _ => false,
-                };
-                if !applied {
-                    plan.undo();
                 }
             }
         }
@@ -1177,9 +1274,7 @@ pub(crate) mod tests {
         let (mut threats, mut forced, mut missed) = (0, 0, 0);
         for (folder, domain, problem) in models {
             let model = corpus_model(folder, domain, problem);
-            let mut plan = PartialPlan::new(&model, Controllability::Dynamic)
-                .expect("supported")
-                .expect("consistent");
+            let mut plan = phi0_of(&model);
             // Per open level: the resolvers of its node and the next to try.
             let mut stack: Vec<(Vec<Resolver>, usize)> = Vec::new();
             let (mut visited, mut expand) = (0, true);
@@ -1218,6 +1313,115 @@ pub(crate) mod tests {
         assert!(
             threats > 2000 && forced > 50 && missed * 10 <= forced,
             "{threats} threats, {forced} forced, {missed} of them missed"
+        );
+    }
+
+    /// What a state looks like to the search: its flaws, each one's
+    /// resolvers, and the window of each assertion's start and end.
+    type Signature = (Vec<(Flaw, Vec<Resolver>)>, Vec<(Option<i64>, Option<i64>)>);
+
+    fn signature(plan: &mut PartialPlan<'_>) -> Signature {
+        let flaws = plan.flaws();
+        let resolvers = flaws
+            .into_iter()
+            .map(|f| {
+                let rs = plan.resolvers(&f);
+                (f, rs)
+            })
+            .collect();
+        let windows = (0..plan.assertions.len())
+            .flat_map(|i| {
+                let a = plan.assertions[i].assertion.clone();
+                [plan.window(a.start), plan.window(a.end)]
+            })
+            .collect();
+        (resolvers, windows)
+    }
+
+    /// The first threat of the listing with at most one separation, and
+    /// that separation.
+    fn first_forced_threat(plan: &mut PartialPlan<'_>) -> Option<Option<Resolver>> {
+        plan.flaws().into_iter().find_map(|f| {
+            let Flaw::ConflictingAssertions(..) = f else {
+                return None;
+            };
+            let mut rs = plan.resolvers(&f);
+            (rs.len() <= 1).then(|| rs.pop())
+        })
+    }
+
+    /// Separating every forced threat of a listing in one pass
+    /// (`separate_forced_threats`, then listing again until no threat is
+    /// forced) reaches the plan that separating the first forced threat,
+    /// one at a time, reaches: the same dead ends, and otherwise the same
+    /// flaws, resolvers and assertion windows, at every node of random
+    /// walks down two corpus problems whose plans are mostly such threats.
+    #[test]
+    fn forced_threats_separated_in_passes_leave_the_plan_of_one_at_a_time() {
+        let models = [
+            (
+                "pipesworld_ipc4_deadlines",
+                "pipesworld_ipc4_deadlines.dom.anml",
+                "pipesworld_ipc4_deadlines.p02_p02_net1_b6_g4_dl.pb.anml",
+            ),
+            ("docks", "docks-flat.dom.anml", "docks-flat.1.pb.anml"),
+        ];
+        let (mut compared, mut separated, mut dead) = (0, 0, 0);
+        let mut draw = draws(5);
+        for (folder, domain, problem) in models {
+            let model = corpus_model(folder, domain, problem);
+            let mut plan = phi0_of(&model);
+            for step in 0..150 {
+                // One at a time.
+                let mut levels = 0;
+                let one_alive = loop {
+                    match first_forced_threat(&mut plan) {
+                        None => break true,
+                        Some(Some(r)) if plan.apply(&r) => levels += 1,
+                        Some(_) => break false,
+                    }
+                };
+                let one = one_alive.then(|| signature(&mut plan));
+                for _ in 0..levels {
+                    plan.undo();
+                }
+                // In passes.
+                let mut applied = Vec::new();
+                let pass_alive = loop {
+                    let Some(first) = first_forced_threat(&mut plan) else {
+                        break true;
+                    };
+                    let before = applied.len();
+                    let flaws = plan.flaws();
+                    if !plan.separate_forced_threats(&flaws, &mut applied) {
+                        break false;
+                    }
+                    // As the search does when the pass's bounded count
+                    // missed the threat.
+                    if applied.len() == before {
+                        match first {
+                            Some(r) if plan.apply(&r) => applied.push(r),
+                            _ => break false,
+                        }
+                    }
+                };
+                let pass = pass_alive.then(|| signature(&mut plan));
+                assert_eq!(one_alive, pass_alive, "{problem}, step {step}");
+                assert!(one == pass, "{problem}, step {step}");
+                compared += 1;
+                separated += applied.len();
+                dead += usize::from(!one_alive);
+                for _ in 0..applied.len() {
+                    plan.undo();
+                }
+                if !random_step(&mut plan, &mut draw, 6) {
+                    break;
+                }
+            }
+        }
+        assert!(
+            compared > 200 && separated > 100 && dead > 0,
+            "{compared} nodes, {separated} forced separations, {dead} dead ends"
         );
     }
 }

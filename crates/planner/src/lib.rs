@@ -80,6 +80,16 @@
 //!   lower than those it requires), the most abstract first; with one, a
 //!   search whose goals wait by arguments does so too, before the tasks.
 //!   Unbound variables are flaws only at the end (forward checking).
+//! - **A forced threat takes no node.** When the flaw chosen is a threat
+//!   left with one separation, the expansion separates it in place, with
+//!   every other such threat on one ground state variable (those are listed
+//!   first, so each would be the next node's flaw), and lists the flaws
+//!   again; its children grow from the plan with those separations, which
+//!   the node's replay applies after its resolver
+//!   ([`SearchStats::forced_separations`] counts them). The same tree as a
+//!   node per forced separation, at a listing per pass instead of one per
+//!   separation: two thirds of the nodes of some flat problems were such
+//!   threats.
 //! - **Reachability**: the primitive templates are grounded over their typed
 //!   variables (filtered by their binding and table constraints, capped at
 //!   200 000 ground actions and 20 million values tried, beyond which it is

@@ -17,10 +17,17 @@ use crate::flaws::{Flaw, Resolver};
 use crate::sequential::{ForwardSearch, ForwardStep, SequentialProblem};
 use crate::state::{PartialPlan, Prepared};
 
-/// A search node: the resolver that made it from its parent.
+/// A search node: the resolver that made it from its parent, and the
+/// forced separations its expansion applied (see [`Search::step`]).
 struct Node {
     parent: u32,
     resolver: Option<Resolver>,
+    /// Separations of threats that had only one, applied in place at its
+    /// expansion, each in a decision level of its own after `resolver`'s:
+    /// its plan, and its children's parent, is the plan with them.
+    forced: Vec<Resolver>,
+    /// Decision levels from φ0 to the plan it was created with (its forced
+    /// separations not counted).
     depth: u32,
     /// Added to the node's rank: its path inserted `motivated` actions as
     /// supporters in a problem with a task network.
@@ -130,17 +137,28 @@ fn goto(
     }
     wanted.reverse();
     let common = path.iter().zip(&wanted).take_while(|(a, b)| a == b).count();
-    while path.len() > common {
-        plan.undo();
-        path.pop();
+    for n in path.drain(common..).rev() {
+        for _ in 0..=nodes[n as usize].forced.len() {
+            plan.undo();
+        }
     }
     for &n in &wanted[common..] {
-        let Some(r) = &nodes[n as usize].resolver else {
+        let node = &nodes[n as usize];
+        let Some(r) = &node.resolver else {
             return false;
         };
-        *replayed += 1;
+        *replayed += 1 + node.forced.len() as u64;
         if !plan.apply(r) {
             return false;
+        }
+        // The forced separations succeeded when they were found.
+        for (applied, f) in node.forced.iter().enumerate() {
+            if !plan.apply(f) {
+                for _ in 0..=applied {
+                    plan.undo();
+                }
+                return false;
+            }
         }
         path.push(n);
     }
@@ -571,6 +589,7 @@ impl<'m> Search<'m> {
             nodes: vec![Node {
                 parent: ROOT,
                 resolver: None,
+                forced: Vec::new(),
                 depth: 0,
                 penalty: 0,
             }],
@@ -654,7 +673,45 @@ impl<'m> Search<'m> {
         }
         stats.nodes_expanded += 1;
         self.expansions += 1;
-        let flaws = plan.flaws();
+        // A threat with one separation left gets no node of its own: when
+        // the flaw chosen is one, it is separated here, with every other
+        // such threat on one ground state variable (listed first, they are
+        // chosen before any other flaw, one node each), and the flaws are
+        // listed again. The same tree as one node per forced separation, at
+        // a listing per pass instead of one per separation
+        // (pipesworld_deadlines p02, open flaws at weight 2: two thirds of
+        // the 40 625 expansions were such threats).
+        let mut forced = Vec::new();
+        let (flaws, resolvers) = loop {
+            let flaws = plan.flaws();
+            if flaws.is_empty() {
+                break (flaws, Vec::new());
+            }
+            let (flaw, resolvers) = select(plan, &flaws, self.hierarchical, self.order);
+            if !matches!(flaw, Flaw::ConflictingAssertions(..)) || resolvers.len() != 1 {
+                break (flaws, resolvers);
+            }
+            let before = forced.len();
+            let mut alive = plan.separate_forced_threats(&flaws, &mut forced);
+            // A threat of unbound arguments (which the pass leaves: a goal
+            // or task forced after it would come first), or one that exact
+            // counts found forced where the pass's count does not: it is
+            // separated alone.
+            if alive && forced.len() == before {
+                alive = plan.apply(&resolvers[0]);
+                if alive {
+                    forced.extend(resolvers);
+                }
+            }
+            if !alive {
+                stats.forced_separations += forced.len() as u64;
+                self.nodes[id as usize].forced = forced;
+                return Step::Open;
+            }
+        };
+        stats.forced_separations += forced.len() as u64;
+        let forced_levels = forced.len() as u32;
+        self.nodes[id as usize].forced = forced;
         *last_flaws = flaws.len() as u64;
         *depth = u64::from(self.nodes[id as usize].depth);
         if flaws.is_empty() {
@@ -669,8 +726,7 @@ impl<'m> Search<'m> {
             }
             return Step::Solved;
         }
-        let (_, resolvers) = select(plan, &flaws, self.hierarchical, self.order);
-        let depth = self.nodes[id as usize].depth + 1;
+        let depth = self.nodes[id as usize].depth + forced_levels + 1;
         let mut children = Vec::new();
         for r in resolvers {
             let first_new = plan.assertions.len();
@@ -694,6 +750,7 @@ impl<'m> Search<'m> {
                 self.nodes.push(Node {
                     parent: id,
                     resolver: Some(r),
+                    forced: Vec::new(),
                     depth,
                     penalty,
                 });
