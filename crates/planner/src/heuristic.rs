@@ -1269,7 +1269,7 @@ impl PartialPlan<'_> {
     /// goal (the cheapest reachable ground fluent it may match) plus one per
     /// unrefined task and unmotivated action; with [`Ranking::HAddTasks`],
     /// an unrefined task adds the least cost of the ground tasks it may
-    /// match ([`task_costs`]) instead of one, and an open goal that some
+    /// match (`task_costs`) instead of one, and an open goal that some
     /// assertion of the plan may support by a causal link adds nothing.
     /// `None` when an open goal matches no reachable fluent, or such a task
     /// no ground task that a refinement achieves: no refinement can support

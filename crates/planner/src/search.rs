@@ -677,10 +677,11 @@ impl<'m> Search<'m> {
         // the flaw chosen is one, it is separated here, with every other
         // such threat on one ground state variable (listed first, they are
         // chosen before any other flaw, one node each), and the flaws are
-        // listed again. The same tree as one node per forced separation, at
-        // a listing per pass instead of one per separation
+        // listed again. The same tree as one node per forced separation
+        // (taken in another order where best-first ranked such a node after
+        // others), at a listing per pass instead of one per separation
         // (pipesworld_deadlines p02, open flaws at weight 2: two thirds of
-        // the 40 625 expansions were such threats).
+        // the 40 625 expansions were such threats; 13 043 expansions now).
         let mut forced = Vec::new();
         let (flaws, resolvers) = loop {
             let flaws = plan.flaws();
