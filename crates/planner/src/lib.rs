@@ -89,8 +89,8 @@
 //!   ([`SearchStats::forced_separations`] counts them). The same tree as a
 //!   node per forced separation (best-first may take it in another order:
 //!   such a node was ranked on its own), at a listing per pass instead of
-//!   one per separation: two thirds of the nodes of some flat problems
-//!   were such threats.
+//!   one per separation: two thirds of the nodes of the search that solves
+//!   pipesworld_deadlines p02 were such threats.
 //! - **Reachability**: the primitive templates are grounded over their typed
 //!   variables (filtered by their binding and table constraints, capped at
 //!   200 000 ground actions and 20 million values tried, beyond which it is

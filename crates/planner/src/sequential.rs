@@ -366,8 +366,9 @@ struct Relaxation {
     /// reached at cost `c` (costs are integers, each popped cost at least
     /// the previous one).
     buckets: Vec<Vec<u32>>,
-    /// One more than the greatest cost queued by the last evaluation: the
-    /// buckets the next one empties first.
+    /// One more than the greatest cost queued by the current (or last)
+    /// evaluation: the buckets it takes (those above are empty), and those
+    /// the next one empties first.
     used: usize,
     cost: Vec<u64>,
     best: Vec<u32>,
@@ -598,7 +599,7 @@ impl ForwardSearch {
         // step costs 1 more than its conditions): it is then taken again.
         let mut goals_left = p.goals.len();
         let mut c = 0;
-        'relaxation: while c < r.buckets.len() {
+        'relaxation: while c < r.used {
             let mut bucket = std::mem::take(&mut r.buckets[c]);
             bucket.sort_unstable();
             for &f in &bucket {
