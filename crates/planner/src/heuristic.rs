@@ -17,7 +17,12 @@
 //! effect's value appears (a condition that may come after it, such as a
 //! lifted bomb that must be defused before the lift ends, may be achieved
 //! with that very effect). It stays an over-approximation of what a plan
-//! can reach, so pruning by it loses no plan. When every action is
+//! can reach, so pruning by it loses no plan. It also knows how long a
+//! value may last ([`lasting`]): an action's own later change of a state
+//! variable ends the value its earlier one gave (a kiln `fire`d for 8 units
+//! is ready for 6), and a ground action whose condition must hold longer
+//! than any supporter's value may last is dropped (a 15-unit `bake` in that
+//! kiln). When every action is
 //! `motivated` only the ground actions that refining φ0's tasks may bring
 //! in take part ([`descendants_of_phi0`]): no other action can be in a plan.
 //!
@@ -123,13 +128,26 @@ pub(crate) fn template_network(
 /// The distance graph of [`template_network`]'s constraints, on the
 /// template's timepoints (`stnu::Timepoint::new(t.index())`).
 pub(crate) fn template_graph(ch: &Chronicle, duration: &Constraint) -> stnu::DistanceGraph {
+    template_graph_with(ch, duration, |d| match d {
+        Delay::Const(m) => Some(m),
+        Delay::Var { .. } => None,
+    })
+}
+
+/// [`template_graph`] with each delay's value given by `delay` (`None`:
+/// no edge), so that a ground action's variable delays count too.
+fn template_graph_with(
+    ch: &Chronicle,
+    duration: &Constraint,
+    delay: impl Fn(Delay) -> Option<i64>,
+) -> stnu::DistanceGraph {
     let tp = |t: chronicle::TimepointId| stnu::Timepoint::new(t.index());
     let mut graph = stnu::DistanceGraph::new(ch.timepoints.len());
     let mut post = |t: &TemporalConstraint| {
-        if let Some(Delay::Const(m)) = t.max {
+        if let Some(m) = t.max.and_then(&delay) {
             graph.add_edge(tp(t.from), tp(t.to), m);
         }
-        if let Some(Delay::Const(m)) = t.min {
+        if let Some(m) = t.min.and_then(&delay) {
             graph.add_edge(tp(t.to), tp(t.from), -m);
         }
     };
@@ -189,6 +207,169 @@ fn conditions_before(ch: &Chronicle, duration: &Constraint) -> Vec<Vec<usize>> {
                 .collect()
         })
         .collect()
+}
+
+/// How long the values of a template's effects may last (see
+/// [`lasting`]).
+struct HoldEnds {
+    /// Per assertion of `all_assertions()` that gives a value: the later
+    /// changes of the same state variable (the same argument terms) that
+    /// may end it.
+    ends: Vec<Vec<usize>>,
+    /// The state-variable symbols of the assertions some change may end.
+    bounded: Vec<usize>,
+    /// The persistence conditions (positions in `assertions`) and their
+    /// state-variable symbols; once restricted, only those on symbols
+    /// whose values some template may end.
+    persistences: Vec<(usize, usize)>,
+}
+
+impl HoldEnds {
+    fn new(template: &chronicle::ActionTemplate) -> HoldEnds {
+        let ch = &template.chronicle;
+        let all: Vec<_> = ch.all_assertions().collect();
+        let ends: Vec<Vec<usize>> = all
+            .iter()
+            .enumerate()
+            .map(|(k, a)| {
+                if !(a.is_change() || ch.supported.contains(a)) {
+                    return Vec::new();
+                }
+                all.iter()
+                    .enumerate()
+                    .filter(|&(j, b)| {
+                        j != k && b.is_change() && b.state_variable == a.state_variable
+                    })
+                    .map(|(j, _)| j)
+                    .collect()
+            })
+            .collect();
+        let bounded = all
+            .iter()
+            .zip(&ends)
+            .filter(|(_, e)| !e.is_empty())
+            .map(|(a, _)| a.state_variable.state_variable.index())
+            .collect();
+        let persistences = ch
+            .assertions
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| !a.is_change())
+            .map(|(c, a)| (c, a.state_variable.state_variable.index()))
+            .collect();
+        HoldEnds {
+            ends,
+            bounded,
+            persistences,
+        }
+    }
+
+    /// The most the value of effect `k` of `all` (the template's
+    /// `all_assertions()`) may last once it appears (at the end of a change,
+    /// the start of an a-priori persistence): until the latest start
+    /// of a change of the same ground state variable that the template
+    /// places no earlier than the value appears (a persistence of the value
+    /// can neither overlap that change nor, having begun before it, follow
+    /// it). `None` when no such change bounds it.
+    fn hold(
+        &self,
+        all: &[&chronicle::TemporalAssertion],
+        k: usize,
+        network: &stnu::MinimalNetwork,
+    ) -> Option<i64> {
+        let a = all[k];
+        let appears = if a.is_change() { a.end } else { a.start };
+        self.ends[k]
+            .iter()
+            .filter_map(|&j| {
+                let start = all[j].start;
+                let earliest = -distance(network, start, appears)?;
+                (earliest >= 0)
+                    .then(|| distance(network, appears, start))
+                    .flatten()
+            })
+            .min()
+    }
+}
+
+/// The greatest `b − a` that `network` allows, `None` if unbounded.
+fn distance(network: &stnu::MinimalNetwork, a: Time, b: Time) -> Option<i64> {
+    let tp = |t: chronicle::TimepointId| stnu::Timepoint::new(t.index());
+    Some(network.upper(tp(a.timepoint), tp(b.timepoint))? + b.offset - a.offset)
+}
+
+/// The least `end − start` of assertion `a` in `network` (0 if unbounded).
+fn least_length(a: &chronicle::TemporalAssertion, network: &stnu::MinimalNetwork) -> i64 {
+    distance(network, a.end, a.start).map_or(0, |d| -d)
+}
+
+/// The minimal network of a ground action: [`template_network`] with the
+/// template's variable delays at their ground values (`vals`).
+fn ground_network(
+    ch: &Chronicle,
+    duration: &Constraint,
+    values: &Values,
+    vals: &[u32],
+) -> Option<stnu::MinimalNetwork> {
+    let delay = |d: Delay| match d {
+        Delay::Const(m) => Some(m),
+        Delay::Var { var, plus } => match values.value(*vals.get(var.index())?) {
+            chronicle::Value::Int(i) => Some(i + plus),
+            _ => None,
+        },
+    };
+    template_graph_with(ch, duration, delay)
+        .floyd_warshall()
+        .ok()
+}
+
+/// What a ground action's constraints say of how long its values and
+/// conditions last: per effect (in its effect list) the most its value may
+/// last ([`HoldEnds::hold`]), and per persistence condition (position in
+/// its condition list) its least length.
+struct Lengths {
+    holds: Vec<Option<i64>>,
+    lasts: Vec<(usize, i64)>,
+}
+
+/// Which ground actions may happen, by how long values last: a
+/// persistence condition is supported by one change (or a-priori
+/// assertion), and no change of its state variable may overlap it or the
+/// causal link's persistence before it, so it lasts no longer than the
+/// value of some effect may last. A fluent of φ0 (`unbounded`) may last
+/// forever. An action with a condition longer than every effect giving it
+/// may last cannot happen; dropping it may shorten what other fluents last
+/// (a fixpoint). A `fire` whose kiln stays ready for six units cannot host
+/// a fifteen-unit `bake` (tms).
+fn lasting(actions: &[GroundAction], lengths: &[Lengths], unbounded: &[bool]) -> Vec<bool> {
+    let mut alive = vec![true; actions.len()];
+    loop {
+        let mut longest: Vec<i64> = unbounded
+            .iter()
+            .map(|&u| if u { i64::MAX } else { i64::MIN })
+            .collect();
+        for (a, (_, eff, ..)) in actions.iter().enumerate().filter(|&(a, _)| alive[a]) {
+            for ((f, _), hold) in eff.iter().zip(&lengths[a].holds) {
+                longest[*f] = longest[*f].max(hold.unwrap_or(i64::MAX));
+            }
+        }
+        let mut changed = false;
+        for (((pre, ..), l), alive) in actions.iter().zip(lengths).zip(&mut alive) {
+            if *alive && l.lasts.iter().any(|&(p, least)| least > longest[pre[p]]) {
+                *alive = false;
+                changed = true;
+            }
+        }
+        if !changed {
+            return alive;
+        }
+    }
+}
+
+/// Keeps the items of `items` whose flag in `keep` is set.
+fn retain_by<T>(items: &mut Vec<T>, keep: &[bool]) {
+    let mut flags = keep.iter();
+    items.retain(|_| *flags.next().unwrap_or(&true));
 }
 
 /// The result of the reachability analysis.
@@ -866,12 +1047,40 @@ impl Reachability {
         }
         // Ground actions: preconditions and effects as fluent indices.
         let mut actions: Vec<GroundAction> = Vec::new();
+        let mut lengths: Vec<Lengths> = Vec::new();
         let mut budget = Budget::full();
-        for (i, out) in primitive_groundings(model, values, action_domains, &mut budget)? {
+        let groundings = primitive_groundings(model, values, action_domains, &mut budget)?;
+        let mut with_ends: Vec<HoldEnds> = model.actions().iter().map(HoldEnds::new).collect();
+        let mut bounded = vec![false; nsv];
+        for h in &with_ends {
+            for &sv in &h.bounded {
+                bounded[sv] = true;
+            }
+        }
+        for h in &mut with_ends {
+            h.persistences.retain(|&(_, sv)| bounded[sv]);
+        }
+        let any_end = bounded.contains(&true);
+        for (i, out) in groundings {
             let template = &model.actions()[i];
             let ch = &template.chronicle;
-            let needs = conditions_before(ch, &template.duration_constraint());
+            let all: Vec<_> = ch.all_assertions().collect();
+            let duration = template.duration_constraint();
+            let needs = conditions_before(ch, &duration);
+            let ends = &with_ends[i];
+            let timed = !ends.bounded.is_empty() || !ends.persistences.is_empty();
+            let delays_vary = ch.constraints.iter().chain([&duration]).any(|c| {
+                matches!(c, Constraint::Temporal(_) | Constraint::Contingent(_))
+                    && !c.variables().is_empty()
+            });
+            let constant = (timed && !delays_vary)
+                .then(|| template_network(ch, &duration))
+                .flatten();
             for vals in out {
+                let ground = (timed && delays_vary)
+                    .then(|| ground_network(ch, &duration, values, &vals))
+                    .flatten();
+                let network = ground.as_ref().or(constant.as_ref());
                 let term = |t: Term| match t {
                     Term::Var(v) => Some(vals[v.index()]),
                     Term::Value(x) => values.universe.index(x),
@@ -893,6 +1102,7 @@ impl Reachability {
                     }
                 }
                 let mut eff = Vec::new();
+                let mut holds = Vec::new();
                 for (k, a) in ch.all_assertions().enumerate() {
                     if (a.is_change() || ch.supported.contains(a))
                         && let Some(f) = fluent(a, a.end_value())
@@ -904,8 +1114,20 @@ impl Reachability {
                             .filter(|&p| pre[p] != f)
                             .collect();
                         eff.push((f, needed));
+                        holds.push(network.and_then(|n| ends.hold(&all, k, n)));
                     }
                 }
+                let lasts = match network {
+                    Some(n) => ends
+                        .persistences
+                        .iter()
+                        .filter_map(|&(c, _)| {
+                            Some((position[c]?, least_length(&ch.assertions[c], n)))
+                        })
+                        .collect(),
+                    None => Vec::new(),
+                };
+                lengths.push(Lengths { holds, lasts });
                 let params = template
                     .parameters
                     .iter()
@@ -934,9 +1156,23 @@ impl Reachability {
                 &mut { budget },
             )
         {
-            actions.retain(|(_, _, i, params, _)| {
-                descendants.contains(&(model.actions()[*i].task.index(), params.clone()))
-            });
+            let keep: Vec<bool> = actions
+                .iter()
+                .map(|(_, _, i, params, _)| {
+                    descendants.contains(&(model.actions()[*i].task.index(), params.clone()))
+                })
+                .collect();
+            retain_by(&mut actions, &keep);
+            retain_by(&mut lengths, &keep);
+        }
+        // Ground actions whose conditions last longer than their values can.
+        if any_end {
+            let mut unbounded = vec![false; cost.len()];
+            for (&(sv, ..), &f) in &index {
+                unbounded[f] = uncovered[sv] || cost[f] == 0;
+            }
+            let keep = lasting(&actions, &lengths, &unbounded);
+            retain_by(&mut actions, &keep);
         }
         // h_add by a fixpoint over the ground actions. An effect is
         // reachable when the conditions it needs are; its cost is capped
@@ -1537,6 +1773,67 @@ mod tests {
         let (h, rows) = analysis(false);
         assert!(h.is_some());
         assert_eq!(rows, 9);
+    }
+
+    /// A kiln stays ready for its firing time less two units (tms's
+    /// `fire`, its duration from a table of the kiln); a bake needs it ready
+    /// throughout. `short` fires for 8, ready for 6: it can bake `small` (6,
+    /// exactly as long) but not `big` (7). Ready at φ0's start, it stays so
+    /// until a change: every bake may happen.
+    fn bakes(short_ready_at_start: bool) -> Vec<(String, String)> {
+        let text = format!(
+            "type Kiln with {{ predicate ready(); }};
+             type Piece with {{ predicate baked(); }};
+             instance Kiln short, long;
+             instance Piece small, big;
+             constant integer fireTime(Kiln k);
+             constant integer bakeTime(Piece p);
+             fireTime(short) := 8; fireTime(long) := 20;
+             bakeTime(small) := 6; bakeTime(big) := 7;
+             action fire(Kiln k) {{
+               duration := fireTime(k);
+               [start, start + 1] k.ready == false :-> true;
+               [end - 1, end] k.ready == true :-> false;
+             }};
+             action bake(Kiln k, Piece p) {{
+               duration := bakeTime(p);
+               [all] k.ready == true;
+               [end] p.baked := true;
+             }};
+             [start] {{ short.ready := {short_ready_at_start}; long.ready := false; }};
+             [start] {{ small.baked := false; big.baked := false; }};"
+        );
+        with_phi0(&text, |plan| {
+            let model = plan.model();
+            let bake = model.action_by_name("bake").expect("declared").index();
+            let reach = plan.prep.reach.as_ref().expect("grounded");
+            let name = |x: u32| match plan.prep.values.value(x) {
+                chronicle::Value::Object(o) => model.object(o).name.clone(),
+                v => format!("{v:?}"),
+            };
+            reach.groundings[bake]
+                .as_ref()
+                .expect("primitive")
+                .iter()
+                .map(|row| (name(row[0]), name(row[1])))
+                .collect()
+        })
+    }
+
+    #[test]
+    fn a_condition_longer_than_its_value_may_last_is_unreachable() {
+        let pairs = |p: &[(&str, &str)]| -> Vec<(String, String)> {
+            p.iter()
+                .map(|(k, x)| (k.to_string(), x.to_string()))
+                .collect()
+        };
+        let mut fired = bakes(false);
+        fired.sort();
+        assert_eq!(
+            fired,
+            pairs(&[("long", "big"), ("long", "small"), ("short", "small")])
+        );
+        assert_eq!(bakes(true).len(), 4);
     }
 
     /// Every action motivated: only refining `move(r1, b)` adds to the plan.

@@ -101,7 +101,13 @@
 //!   partial plan with an open goal no reachable fluent matches. The
 //!   relaxation is temporal (an effect needs only the conditions its action
 //!   places strictly before it), so required concurrency stays reachable.
-//!   The methods are grounded too, and a ground task costs its cheapest
+//!   A ground action whose persistence condition must last longer than any
+//!   supporter's value may (an action's own later change of a state
+//!   variable ends the value its earlier one gave) is dropped first: tms's
+//!   kiln `k0_8`, fired for 8 units and ready for 6, can host no 15-unit
+//!   `bake`, so every such bake's kiln is `k0_20` when it is inserted
+//!   (flat tms p05 then took 1.2 s instead of 27, p06 1.8 s instead of
+//!   more than 120, alone). The methods are grounded too, and a ground task costs its cheapest
 //!   refinement: one plus its conditions' h_add costs plus its subtasks'
 //!   costs, a least fixpoint ([`Ranking::HAddTasks`] counts an open task at
 //!   that cost, and a task with none prunes the plan; it counts nothing for
