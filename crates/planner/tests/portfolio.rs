@@ -259,3 +259,18 @@ fn the_portfolio_of_a_flat_problem_has_a_search_that_ranks_goals_by_time() {
     assert!(best_first.is_none());
     assert!(portfolio.is_some());
 }
+
+#[test]
+fn no_bake_is_tried_in_a_kiln_whose_firing_is_too_short_for_it() {
+    // flat tms p05: `k0_8`, fired for 8 units, stays ready for 6, so no
+    // bake of 7 or 15 fits in it. Since the reachability analysis drops the
+    // ground actions whose conditions must last longer than any supporter's
+    // value may (session 30), the portfolio solves it in 7 664 nodes; before,
+    // not within 20 000 (24–27 s at 60 s; measured in release).
+    assert!(portfolio_solves(
+        "tms",
+        "tmsflat.dom.anml",
+        "tmsflat.p05.pb.anml",
+        20_000
+    ));
+}
