@@ -1147,6 +1147,17 @@ impl Member {
 ///   applied every candidate of every flaw it looked at, before the early stop
 ///   of [`FlawOrder::exact_counts`] (6 508 nodes in 59 s
 ///   on airport p03, measured in a build with debugging hooks).
+/// - with a task network whose actions are not all `motivated`, the bounded
+///   goals-first dive takes turns of two [`SLICE`]s: it is the search that
+///   solves satellite_ipc8-hier (p01–p05 in 486 to 10 056 of its nodes; p04
+///   in 1 145, 1.7 s alone, 9.2 s in the portfolio on one slice, where it
+///   had a sixth of the work; FAPE 8.6 s). On two: p04 in 5.7 s, p03 2.3 s
+///   instead of 4.3, p05 2.8 instead of 5.2, and the other problems of the
+///   141 with such a task network, which other searches solve, 15 to 60 %
+///   slower (handover-hier.4 1.3 to 1.7 s; none above 2 s). At 10 s on the
+///   169 such problems of the corpus, 85 solved instead of 84:
+///   satellite_ipc8-hier p04 and p06 gained, handover-hier.4c lost (7.5 s
+///   at 60 s instead of 6.3; session 30, measured in release).
 fn members(config: &PlannerConfig, hierarchical: bool, entirely: bool) -> Vec<Member> {
     let best_first = |ranking| Member::new(Strategy::BestFirst, ranking, FlawOrder::DEFAULT);
     let dive = |order| Member::new(Strategy::DepthFirst, Ranking::HAdd, order);
@@ -1182,6 +1193,7 @@ fn members(config: &PlannerConfig, hierarchical: bool, entirely: bool) -> Vec<Me
                 Member::new(Strategy::BestFirst, Ranking::HAddTasks, goals_first),
                 Member {
                     bounded: true,
+                    turn: (!entirely).then_some(2 * SLICE),
                     ..dive(FlawOrder {
                         goals_wait: false,
                         ..goals_first

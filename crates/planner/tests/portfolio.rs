@@ -274,3 +274,17 @@ fn no_bake_is_tried_in_a_kiln_whose_firing_is_too_short_for_it() {
         20_000
     ));
 }
+
+#[test]
+fn the_bounded_dive_of_a_task_network_not_all_motivated_takes_two_slices() {
+    // satellite_ipc8-hier p04: the bounded goals-first dive solves it (alone
+    // in 1 145 nodes); the portfolio, which gives it two slices when the
+    // problem's actions are not all motivated, in 3 454 nodes, and in 5 608
+    // with one slice (session 30, measured in release).
+    assert!(portfolio_solves(
+        "satellite_ipc8-hier",
+        "satellite_ipc8-hier.dom.anml",
+        "satellite_ipc8-hier.p04.pb.anml",
+        4_500
+    ));
+}
