@@ -1047,6 +1047,8 @@ impl Reachability {
         }
         // Ground actions: preconditions and effects as fluent indices.
         let mut actions: Vec<GroundAction> = Vec::new();
+        // Parallel to `actions` when some template ends a value of its own
+        // (`any_end`), empty otherwise.
         let mut lengths: Vec<Lengths> = Vec::new();
         let mut budget = Budget::full();
         let groundings = primitive_groundings(model, values, action_domains, &mut budget)?;
@@ -1114,7 +1116,9 @@ impl Reachability {
                             .filter(|&p| pre[p] != f)
                             .collect();
                         eff.push((f, needed));
-                        holds.push(network.and_then(|n| ends.hold(&all, k, n)));
+                        if any_end {
+                            holds.push(network.and_then(|n| ends.hold(&all, k, n)));
+                        }
                     }
                 }
                 let lasts = match network {
@@ -1127,7 +1131,9 @@ impl Reachability {
                         .collect(),
                     None => Vec::new(),
                 };
-                lengths.push(Lengths { holds, lasts });
+                if any_end {
+                    lengths.push(Lengths { holds, lasts });
+                }
                 let params = template
                     .parameters
                     .iter()

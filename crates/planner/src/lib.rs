@@ -105,11 +105,11 @@
 //!   supporter's value may (an action's own later change of a state
 //!   variable ends the value its earlier one gave) is dropped first: tms's
 //!   kiln `k0_8`, fired for 8 units and ready for 6, can host no 15-unit
-//!   `bake`, so every such bake's kiln is `k0_20` when it is inserted
-//!   (flat tms p05 then took 1.2 s instead of 27, p06 1.8 s instead of
-//!   more than 120, alone). The methods are grounded too, and a ground task costs its cheapest
-//!   refinement: one plus its conditions' h_add costs plus its subtasks'
-//!   costs, a least fixpoint ([`Ranking::HAddTasks`] counts an open task at
+//!   `bake`, so every such bake's kiln is `k0_20` when it is inserted (the
+//!   portfolio then solved flat tms p05 in 1.1–1.3 s instead of 24–27, p06
+//!   in 1.6–1.9 s instead of more than 120). The methods are grounded too,
+//!   and a ground task costs its cheapest refinement: one plus its
+//!   conditions' h_add costs plus its subtasks' costs, a least fixpoint ([`Ranking::HAddTasks`] counts an open task at
 //!   that cost, and a task with none prunes the plan; it counts nothing for
 //!   an open goal that an assertion of the plan may support by a causal
 //!   link, since the actions still to come are in the tasks' costs). Another fixpoint over
