@@ -178,13 +178,14 @@ fn template_graph_with(
 
 /// For each effect of `ch` (position in `all_assertions()`), the conditions
 /// (positions in `assertions`) that necessarily start strictly before the
-/// effect's value appears, by the chronicle's constant temporal constraints
-/// (stnu's Floyd–Warshall on its few timepoints; variable delays are
-/// ignored, which only drops conditions and keeps the relaxation sound).
-fn conditions_before(ch: &Chronicle, duration: &Constraint) -> Vec<Vec<usize>> {
+/// effect's value appears, by `network`, the minimal network of the
+/// chronicle's constant temporal constraints ([`template_network`]: variable
+/// delays are ignored, which only drops conditions and keeps the relaxation
+/// sound; `None` when they are inconsistent).
+fn conditions_before(ch: &Chronicle, network: Option<&stnu::MinimalNetwork>) -> Vec<Vec<usize>> {
     // An inconsistent template is never applicable: no condition is needed
     // for the relaxation (it stays an over-approximation).
-    let Some(network) = template_network(ch, duration) else {
+    let Some(network) = network else {
         return vec![Vec::new(); ch.all_assertions().count()];
     };
     let tp = |t: chronicle::TimepointId| stnu::Timepoint::new(t.index());
@@ -1068,16 +1069,15 @@ impl Reachability {
             let ch = &template.chronicle;
             let all: Vec<_> = ch.all_assertions().collect();
             let duration = template.duration_constraint();
-            let needs = conditions_before(ch, &duration);
+            let network = template_network(ch, &duration);
+            let needs = conditions_before(ch, network.as_ref());
             let ends = &with_ends[i];
             let timed = !ends.bounded.is_empty() || !ends.persistences.is_empty();
             let delays_vary = ch.constraints.iter().chain([&duration]).any(|c| {
                 matches!(c, Constraint::Temporal(_) | Constraint::Contingent(_))
                     && !c.variables().is_empty()
             });
-            let constant = (timed && !delays_vary)
-                .then(|| template_network(ch, &duration))
-                .flatten();
+            let constant = network.filter(|_| timed && !delays_vary);
             for vals in out {
                 let ground = (timed && delays_vary)
                     .then(|| ground_network(ch, &duration, values, &vals))
