@@ -312,10 +312,7 @@ impl PartialPlan<'_> {
                 // An entailed disjunct is possible: no need to ask first.
                 if let Some((raw, merged)) = self.candidate_separations(a, b) {
                     let disjuncts = merged.as_deref().unwrap_or(&raw);
-                    if !disjuncts
-                        .iter()
-                        .any(|d| self.possible(d) && self.temporally_possible(d, u64::MAX))
-                    {
+                    if !disjuncts.iter().any(|d| self.may_separate(d)) {
                         return true;
                     }
                 }
@@ -528,6 +525,14 @@ impl PartialPlan<'_> {
         }
     }
 
+    /// Whether disjunct `d` is offered as a separation: each of its atoms
+    /// alone is consistent with the networks ([`possible`](Self::possible),
+    /// [`temporally_possible`](Self::temporally_possible); exact for one
+    /// temporal atom).
+    fn may_separate(&mut self, d: &[Constraint]) -> bool {
+        self.possible(d) && self.temporally_possible(d, u64::MAX)
+    }
+
     /// Whether no binding atom of `d` is already violated.
     fn possible(&self, d: &[Constraint]) -> bool {
         d.iter().all(|c| match c {
@@ -562,7 +567,7 @@ impl PartialPlan<'_> {
         Some(
             disjuncts
                 .into_iter()
-                .filter(|d| self.possible(d) && self.temporally_possible(d, u64::MAX))
+                .filter(|d| self.may_separate(d))
                 .map(|constraints| Resolver::Separate { constraints })
                 .collect(),
         )
@@ -610,7 +615,7 @@ impl PartialPlan<'_> {
             }
             let mut separators: Vec<&Vec<Constraint>> = Vec::new();
             for d in disjuncts {
-                if self.possible(d) && self.temporally_possible(d, u64::MAX) {
+                if self.may_separate(d) {
                     separators.push(d);
                 }
             }

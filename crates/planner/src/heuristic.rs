@@ -1073,16 +1073,30 @@ impl Reachability {
             let needs = conditions_before(ch, network.as_ref());
             let ends = &with_ends[i];
             let timed = !ends.bounded.is_empty() || !ends.persistences.is_empty();
-            let delays_vary = ch.constraints.iter().chain([&duration]).any(|c| {
-                matches!(c, Constraint::Temporal(_) | Constraint::Contingent(_))
-                    && !c.variables().is_empty()
-            });
-            let constant = network.filter(|_| timed && !delays_vary);
+            // The variables of its delays: a ground action's network depends
+            // on their values only, so it is computed once per tuple.
+            let mut delay_vars: Vec<usize> = ch
+                .constraints
+                .iter()
+                .chain([&duration])
+                .filter(|c| matches!(c, Constraint::Temporal(_) | Constraint::Contingent(_)))
+                .flat_map(|c| c.variables())
+                .map(|v| v.index())
+                .collect();
+            delay_vars.sort_unstable();
+            delay_vars.dedup();
+            let constant = network.filter(|_| timed && delay_vars.is_empty());
+            let mut ground: HashMap<Vec<u32>, Option<stnu::MinimalNetwork>> = HashMap::new();
             for vals in out {
-                let ground = (timed && delays_vary)
-                    .then(|| ground_network(ch, &duration, values, &vals))
-                    .flatten();
-                let network = ground.as_ref().or(constant.as_ref());
+                let network = if timed && !delay_vars.is_empty() {
+                    let key = delay_vars.iter().map(|&v| vals[v]).collect();
+                    ground
+                        .entry(key)
+                        .or_insert_with(|| ground_network(ch, &duration, values, &vals))
+                        .as_ref()
+                } else {
+                    constant.as_ref()
+                };
                 let term = |t: Term| match t {
                     Term::Var(v) => Some(vals[v.index()]),
                     Term::Value(x) => values.universe.index(x),
