@@ -1150,8 +1150,8 @@ impl Member {
 /// - with a task network whose actions are not all `motivated`, the bounded
 ///   goals-first dive takes turns of two [`SLICE`]s: it is the search that
 ///   solves satellite_ipc8-hier (p01–p05 in 486 to 10 056 of its nodes; p04
-///   in 1 145, 1.7 s alone, 9.2 s in the portfolio on one slice, where it
-///   had a sixth of the work; FAPE 8.6 s). On two: p04 in 5.7 s, p03 2.3 s
+///   in 1 145, 1.7 s alone, 9.2 s in the portfolio on one slice of the
+///   5.75 its searches' turns add up to; FAPE 8.6 s). On two: p04 in 5.7 s, p03 2.3 s
 ///   instead of 4.3, p05 2.8 instead of 5.2, and the other problems of the
 ///   141 with such a task network, which other searches solve, 15 to 60 %
 ///   slower (handover-hier.4 1.3 to 1.7 s; none above 2 s). At 10 s on the
